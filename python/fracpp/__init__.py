@@ -5,6 +5,7 @@ A C++17 engine (``fracpp._core``, private) under a Python API shaped like python
 from . import _core
 from ._core import nlopt_version, sundials_version
 from . import special, calculus, approx, solvers, stepper, lti, timeresp, mimo, statespace
+from . import identify, lab
 from .special import *  # noqa: F401,F403
 from .calculus import *  # noqa: F401,F403
 from .approx import *  # noqa: F401,F403

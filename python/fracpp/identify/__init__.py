@@ -1,0 +1,4 @@
+"""Identification of fractional-order processes (dissertation chapter 3): relay feedback,
+FOPDT from frequency points, order scanning, nonlinear gains, MIMO element by element."""
+
+__all__ = []

@@ -1,0 +1,306 @@
+// Relay-feedback identification against independent references: closed forms of the FO integral
+// (t^alpha / Gamma(alpha + 1), 1/(j w)^alpha), the exact frequency response of the known plant at
+// the measured frequency, and the known K, T, alpha, L of the dissertation's simulation cases
+// (section 5.2, tables 5.1-5.4).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "fracpp/identify/relay.hpp"
+#include "fracpp/identify/relay_fopdt.hpp"
+
+namespace {
+using fracpp::Fotf;
+using fracpp::RelayKind;
+using fracpp::RelayParameters;
+using cd = std::complex<double>;
+constexpr double kPi = 3.14159265358979323846;
+
+Fotf fopdt_plant(double K, double T, double alpha, double L) {
+  return Fotf(Eigen::VectorXd::Constant(1, K), Eigen::VectorXd::Zero(1), (Eigen::VectorXd(2) << T, 1.0).finished(),
+              (Eigen::VectorXd(2) << alpha, 0.0).finished(), L);
+}
+
+RelayParameters relay(RelayKind kind) {
+  RelayParameters p;
+  p.kind = kind;
+  return p;
+}
+
+fracpp::RelayExperimentResult run(const Fotf& plant, const RelayParameters& p, double dt, double noise = 0.0,
+                                  int settle = 2, int periods = 4, double t_max = 5000.0) {
+  fracpp::FotfPlantSource source(plant, dt, noise, 7);
+  fracpp::RelayExperimentOptions o;
+  o.t_max = t_max;
+  o.reference = 0.0;
+  o.cycle.settle_periods = settle;
+  o.cycle.min_periods = periods;
+  return fracpp::run_relay_experiment(source, p, o);
+}
+
+double phase_error_deg(cd measured, cd truth) { return std::abs(std::arg(measured / truth)) * 180.0 / kPi; }
+
+// The six relay variants of table 5.1 (the dissertation does not list its relay settings; these
+// are the ones of section 3.3.2 with H = 1).
+std::vector<RelayParameters> table51_relays() {
+  std::vector<RelayParameters> v;
+  v.push_back(relay(RelayKind::ideal));
+  auto h = relay(RelayKind::hysteresis);
+  h.hysteresis = 0.1;
+  v.push_back(h);
+  auto d = relay(RelayKind::delay);
+  d.delay = 1.0;
+  v.push_back(d);
+  v.push_back(relay(RelayKind::integrator));
+  auto tc = relay(RelayKind::two_channel);
+  tc.integral_amplitude = 2.0;
+  v.push_back(tc);
+  auto fo = relay(RelayKind::fo_integrator);
+  fo.alpha = 0.8;
+  v.push_back(fo);
+  return v;
+}
+}  // namespace
+
+TEST(RelayBlock, FoIntegratorOfStepIsPowerLaw) {
+  // I^alpha 1 = t^alpha / Gamma(alpha + 1) for every alpha in (0, 2).
+  for (double alpha : {0.1, 0.5, 1.0, 1.3, 1.7, 1.9}) {
+    auto p = relay(RelayKind::fo_integrator);
+    p.alpha = alpha;
+    const double dt = 0.01;
+    fracpp::Relay block(p, dt);
+    double worst = 0.0;
+    for (int k = 0; k <= 5000; ++k) {
+      block.update(1.0, k * dt);
+      const double t = k * dt;
+      const double exact = std::pow(t, alpha) / std::tgamma(alpha + 1.0);
+      worst = std::max(worst, std::abs(block.switching_input() - exact) / std::max(1.0, exact));
+    }
+    EXPECT_LT(worst, 1e-8) << "alpha = " << alpha;
+  }
+}
+
+TEST(RelayBlock, FoIntegratorMatchesFrequencyResponseInTheLoop) {
+  // In a sustained oscillation the relay input e and the integrator output v are periodic: over
+  // whole periods V1 / E1 must be 1/(j w)^alpha at the oscillation frequency.
+  const Fotf plant = fopdt_plant(12.8, 16.7, 1.0, 1.0);
+  for (double alpha : {0.3, 1.1, 1.9}) {
+    auto p = relay(RelayKind::fo_integrator);
+    p.alpha = alpha;
+    const double dt = alpha > 1.5 ? 0.05 : 0.01;
+    const auto r = run(plant, p, dt, 0.0, 2, 4, 20000.0);
+    ASSERT_TRUE(r.success) << "alpha = " << alpha << ": " << r.message;
+    // Re-run the same loop recording e and v (deterministic, noise free).
+    fracpp::FotfPlantSource source(plant, dt);
+    fracpp::Relay block(p, dt);
+    const Eigen::Index n = r.t.size();
+    std::vector<double> e(static_cast<std::size_t>(n)), v(static_cast<std::size_t>(n));
+    double y = source.step(0.0);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      e[static_cast<std::size_t>(k)] = -y;
+      const double u = block.update(-y);
+      v[static_cast<std::size_t>(k)] = block.switching_input();
+      y = source.step(u);
+    }
+    const double w = r.cycle.omega, t0 = r.cycle.t_start, t1 = r.cycle.t_end;
+    cd E = 0.0, V = 0.0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double t = k * dt;
+      if (t < t0 || t > t1) continue;
+      const cd z = std::polar(1.0, -w * t);
+      E += e[static_cast<std::size_t>(k)] * z;
+      V += v[static_cast<std::size_t>(k)] * z;
+    }
+    const cd expected = std::pow(cd(0.0, w), -alpha);
+    EXPECT_LT(std::abs(V / E / expected - 1.0), 5e-3) << "alpha = " << alpha;
+  }
+}
+
+TEST(RelayBlock, InvalidParametersNameThemselves) {
+  auto bad = relay(RelayKind::fo_integrator);
+  bad.alpha = 2.5;
+  try {
+    fracpp::Relay block(bad, 0.01);
+    FAIL() << "no exception";
+  } catch (const std::domain_error& e) {
+    EXPECT_NE(std::string(e.what()).find("alpha"), std::string::npos);
+  }
+  auto h = relay(RelayKind::hysteresis);
+  EXPECT_THROW(fracpp::Relay(h, 0.01), std::invalid_argument);
+  auto b = relay(RelayKind::biased);
+  b.bias = 1.5;
+  EXPECT_THROW(fracpp::Relay(b, 0.01), std::domain_error);
+  EXPECT_THROW(fracpp::Relay(relay(RelayKind::ideal), -1.0), std::invalid_argument);
+  auto d = relay(RelayKind::delay);
+  EXPECT_THROW(fracpp::Relay(d, 0.01), std::invalid_argument);
+}
+
+TEST(DescribingFunction, ClosedForms) {
+  // eq. 3.38: 4H/(pi A); eq. 3.49: -j 4H/(pi A); eq. 3.54: 4H/(pi A) j^-alpha.
+  const double A = 0.8, w = 1.3;
+  EXPECT_NEAR(std::abs(fracpp::describing_function(relay(RelayKind::ideal), A, w) - 4.0 / (kPi * A)), 0.0, 1e-14);
+  EXPECT_NEAR(std::abs(fracpp::describing_function(relay(RelayKind::integrator), A, w) - cd(0.0, -4.0 / (kPi * A))),
+              0.0, 1e-14);
+  auto fo = relay(RelayKind::fo_integrator);
+  fo.alpha = 0.6;
+  EXPECT_NEAR(std::abs(fracpp::describing_function(fo, A, w) - 4.0 / (kPi * A) * std::pow(cd(0.0, 1.0), -0.6)), 0.0,
+              1e-14);
+  EXPECT_NEAR(fracpp::describing_function_phase(fo, A, w), -kPi + 0.6 * kPi / 2.0, 1e-12);
+  auto h = relay(RelayKind::hysteresis);
+  h.hysteresis = 0.4;
+  EXPECT_NEAR(fracpp::describing_function_phase(h, A, w), -kPi + std::asin(0.4 / A), 1e-12);
+  EXPECT_THROW(fracpp::describing_function(h, 0.3, w), std::domain_error);
+}
+
+TEST(RelayExperiment, Table51ExactHarmonicsOnIntegerPlant) {
+  // Plant 12.8 e^{-s}/(16.7 s + 1): the measured point equals G(j w) of the true plant, and T, L
+  // from it (eqs. 3.43-3.44 with the true K) are within 2 % for every variant (the dissertation's
+  // describing-function estimates: 1.5 .. 20 % off).
+  const Fotf plant = fopdt_plant(12.8, 16.7, 1.0, 1.0);
+  for (const auto& p : table51_relays()) {
+    const auto r = run(plant, p, 0.01);
+    ASSERT_TRUE(r.success) << fracpp::relay_kind_name(p.kind) << ": " << r.message;
+    const cd truth = plant.evaluate(cd(0.0, r.cycle.omega));
+    EXPECT_LT(std::abs(std::abs(r.cycle.g) / std::abs(truth) - 1.0), 1e-3) << fracpp::relay_kind_name(p.kind);
+    EXPECT_LT(phase_error_deg(r.cycle.g, truth), 0.1) << fracpp::relay_kind_name(p.kind);
+    const auto e = fracpp::fopdt_from_points(12.8, {{r.cycle.omega, r.cycle.g}}, 1.0);
+    ASSERT_TRUE(e.success) << e.message;
+    EXPECT_NEAR(e.T, 16.7, 0.02 * 16.7) << fracpp::relay_kind_name(p.kind);
+    EXPECT_NEAR(e.L, 1.0, 0.02) << fracpp::relay_kind_name(p.kind);
+  }
+}
+
+TEST(RelayExperiment, Table51RefinementWithinHalfPercent) {
+  const Fotf plant = fopdt_plant(12.8, 16.7, 1.0, 1.0);
+  std::vector<fracpp::LimitCycle> cycles;
+  std::vector<fracpp::FrequencyPoint> points;
+  auto b = relay(RelayKind::biased);
+  b.bias = 0.2;
+  const auto rb = run(plant, b, 0.01, 0.0, 30, 4);  // the mean settles with the plant's 16.7 s
+  ASSERT_TRUE(rb.success) << rb.message;
+  for (const auto& p : table51_relays()) {
+    const auto r = run(plant, p, 0.01);
+    ASSERT_TRUE(r.success) << r.message;
+    cycles.push_back(r.cycle);
+    points.push_back({r.cycle.omega, r.cycle.g});
+  }
+  const auto e = fracpp::fopdt_from_points(rb.shen_gain, {points[0], points[3]}, 1.0);
+  ASSERT_TRUE(e.success) << e.message;
+  EXPECT_NEAR(rb.shen_gain, 12.8, 0.03 * 12.8);
+  const auto rf = fracpp::refine_fopdt(e, cycles, std::vector<bool>(cycles.size(), false),
+                                       [] { fracpp::FopdtRefineOptions o; o.fixed_alpha = 1.0; o.n_harmonics = 1; o.use_dc = false; return o; }());
+  ASSERT_TRUE(rf.success) << rf.message;
+  EXPECT_NEAR(rf.K, 12.8, 0.005 * 12.8);
+  EXPECT_NEAR(rf.T, 16.7, 0.005 * 16.7);
+  EXPECT_NEAR(rf.L, 1.0, 0.005);
+}
+
+TEST(RelayExperiment, Table52FoIntegratorSweep) {
+  // alpha = 0.1 .. 1.9: sustained oscillation, measured point within 1 % / 1 degree of the true
+  // G(j w) at the measured frequency (the dissertation's Oustaloup realisation failed above 1.3).
+  const Fotf plant = fopdt_plant(12.8, 16.7, 1.0, 1.0);
+  for (int i = 0; i < 10; ++i) {
+    const double alpha = 0.1 + 0.2 * i;
+    auto p = relay(RelayKind::fo_integrator);
+    p.alpha = alpha;
+    const double dt = alpha > 1.4 ? 0.05 : 0.01;
+    const auto r = run(plant, p, dt, 0.0, 2, 4, 20000.0);
+    ASSERT_TRUE(r.success) << "alpha = " << alpha << ": " << r.message;
+    const cd truth = plant.evaluate(cd(0.0, r.cycle.omega));
+    EXPECT_LT(std::abs(std::abs(r.cycle.g) / std::abs(truth) - 1.0), 1e-2) << "alpha = " << alpha;
+    EXPECT_LT(phase_error_deg(r.cycle.g, truth), 1.0) << "alpha = " << alpha;
+    EXPECT_NEAR(r.df_phase, -kPi + alpha * kPi / 2.0, 1e-12);
+  }
+}
+
+TEST(RelayExperiment, Table53FoPlantFourParameters) {
+  // 12.8 e^{-s}/(16.7 s^0.5 + 1): T, alpha from two exact points (eqs. 3.71-3.72) with the true
+  // K, and all four parameters after refinement, within 1 % (dissertation: K 3.9 %, T 15.6 %,
+  // L 7 %).
+  const Fotf plant = fopdt_plant(12.8, 16.7, 0.5, 1.0);
+  std::vector<RelayParameters> relays;
+  relays.push_back(relay(RelayKind::ideal));
+  auto h = relay(RelayKind::hysteresis);
+  h.hysteresis = 0.1;
+  relays.push_back(h);
+  relays.push_back(relay(RelayKind::integrator));
+  auto d = relay(RelayKind::delay);
+  d.delay = 0.5;
+  relays.push_back(d);
+  std::vector<fracpp::LimitCycle> cycles;
+  std::vector<fracpp::FrequencyPoint> points;
+  for (const auto& p : relays) {
+    const auto r = run(plant, p, 0.002);
+    ASSERT_TRUE(r.success) << r.message;
+    const cd truth = plant.evaluate(cd(0.0, r.cycle.omega));
+    EXPECT_LT(std::abs(r.cycle.g / truth - 1.0), 2e-3);
+    cycles.push_back(r.cycle);
+    points.push_back({r.cycle.omega, r.cycle.g});
+  }
+  const auto e = fracpp::fopdt_from_points(12.8, {points[0], points[1]});
+  ASSERT_TRUE(e.success) << e.message;
+  EXPECT_NEAR(e.T, 16.7, 0.01 * 16.7);
+  EXPECT_NEAR(e.alpha, 0.5, 0.01 * 0.5);
+  EXPECT_NEAR(e.L, 1.0, 0.01);
+  fracpp::FopdtEstimate start = e;
+  start.K = 11.0;  // a poor start (e.g. Shen's ratio before the FO memory has settled)
+  start.T = 14.0;
+  fracpp::FopdtRefineOptions o;
+  o.n_harmonics = 1;
+  o.use_dc = false;
+  const auto rf = fracpp::refine_fopdt(start, cycles, std::vector<bool>(cycles.size(), false), o);
+  ASSERT_TRUE(rf.success) << rf.message;
+  EXPECT_NEAR(rf.K, 12.8, 0.01 * 12.8);
+  EXPECT_NEAR(rf.T, 16.7, 0.01 * 16.7);
+  EXPECT_NEAR(rf.alpha, 0.5, 0.01 * 0.5);
+  EXPECT_NEAR(rf.L, 1.0, 0.01);
+}
+
+TEST(RelayExperiment, FailuresAreResults) {
+  const Fotf plant = fopdt_plant(12.8, 16.7, 1.0, 1.0);
+  fracpp::RelayExperimentOptions o;
+  o.reference = 0.0;
+  // Wrong gain direction: positive feedback, the relay never switches.
+  fracpp::FotfPlantSource s1(plant, 0.01);
+  o.t_max = 100.0;
+  o.sign = -1;
+  const auto r1 = fracpp::run_relay_experiment(s1, relay(RelayKind::ideal), o);
+  EXPECT_FALSE(r1.success);
+  EXPECT_NE(r1.message.find("no oscillation"), std::string::npos) << r1.message;
+  // Output limit: saturation.
+  fracpp::FotfPlantSource s2(plant, 0.01);
+  o.sign = 1;
+  o.t_max = 1000.0;
+  o.y_max = 0.5;
+  const auto r2 = fracpp::run_relay_experiment(s2, relay(RelayKind::ideal), o);
+  EXPECT_FALSE(r2.success);
+  EXPECT_NE(r2.message.find("saturation"), std::string::npos) << r2.message;
+  // Input limits narrower than the relay levels.
+  fracpp::FotfPlantSource s3(plant, 0.01);
+  o.y_max = std::numeric_limits<double>::infinity();
+  o.u_max = 0.5;
+  const auto r3 = fracpp::run_relay_experiment(s3, relay(RelayKind::ideal), o);
+  EXPECT_FALSE(r3.success);
+  EXPECT_NE(r3.message.find("saturation"), std::string::npos) << r3.message;
+  // Time limit before enough periods.
+  fracpp::FotfPlantSource s4(plant, 0.01);
+  o.u_max = std::numeric_limits<double>::infinity();
+  o.t_max = 8.0;
+  const auto r4 = fracpp::run_relay_experiment(s4, relay(RelayKind::ideal), o);
+  EXPECT_FALSE(r4.success);
+  EXPECT_NE(r4.message.find("time limit"), std::string::npos) << r4.message;
+  // A negative-gain plant with sign -1 (or auto) oscillates and the measured point keeps the sign.
+  const Fotf neg = fopdt_plant(-12.8, 16.7, 1.0, 1.0);
+  fracpp::FotfPlantSource s5(neg, 0.01);
+  o.t_max = 1000.0;
+  o.sign = 0;
+  const auto r5 = fracpp::run_relay_experiment(s5, relay(RelayKind::ideal), o);
+  ASSERT_TRUE(r5.success) << r5.message;
+  EXPECT_EQ(r5.sign, -1);
+  const cd truth = neg.evaluate(cd(0.0, r5.cycle.omega));
+  EXPECT_LT(std::abs(r5.cycle.g / truth - 1.0), 1e-3);
+}

@@ -1,0 +1,183 @@
+"""Relay-feedback identification: the dissertation's simulation cases (tables 5.1-5.4) against
+the true plants, the FO integrator against an mpmath quadrature, a live source, and bad input."""
+import math
+
+import mpmath
+import numpy as np
+import pytest
+
+import fracpp
+from fracpp.identify import Relay, relay_experiment, fopdt_from_relays, fopdt_from_points, describing_function
+
+INTEGER_PLANT = "12.8*exp(-s)/(16.7*s + 1)"
+FO_PLANT = "12.8*exp(-s)/(16.7*s^0.5 + 1)"
+
+
+def _check_point(r, G, mag_tol, phase_tol_deg):
+    assert r.success, r.message
+    truth = complex(G(1j * r.omega))
+    assert abs(abs(r.G) / abs(truth) - 1) < mag_tol
+    assert abs(math.degrees(np.angle(r.G / truth))) < phase_tol_deg
+
+
+@pytest.mark.parametrize("kw", [dict(alpha=2.0), dict(alpha=0.0), dict(kind="nonsense"),
+                                dict(kind="hysteresis"), dict(kind="biased", bias=1.0),
+                                dict(kind="delay", delay=-1.0), dict(amplitude=0.0),
+                                dict(kind="two_channel")])
+def test_invalid_relay_parameters_raise_value_error_naming_them(kw):
+    kw = dict(kw)
+    kind = kw.pop("kind", "fo_integrator" if "alpha" in kw else "ideal")
+    name = next(iter(kw), "kind")
+    expected = {"kind": "kind", "hysteresis": "hysteresis", "biased": "bias", "two_channel": "integral_amplitude"}
+    if kind in ("hysteresis", "two_channel") and not kw:
+        name = expected[kind]
+    with pytest.raises(ValueError, match=name):
+        Relay(kind, **kw)
+
+
+@pytest.mark.parametrize("alpha", [0.4, 1.6])
+def test_fo_integrator_block_matches_riemann_liouville_integral(alpha):
+    # I^alpha sin(w t) = 1/Gamma(alpha) int_0^t (t - tau)^(alpha - 1) sin(w tau) dtau (mpmath quad).
+    w, dt = 1.3, 0.01
+    block = Relay("fo_integrator", alpha=alpha).block(dt)
+    v = []
+    for k in range(1001):
+        block.update(math.sin(w * k * dt))
+        v.append(block.switching_input)
+    for k in (250, 600, 1000):
+        t = k * dt
+        ref = mpmath.quad(lambda s: (t - s) ** (alpha - 1) * mpmath.sin(w * s), [0, t]) / mpmath.gamma(alpha)
+        assert abs(v[k] - float(ref)) < 2e-4 * max(1.0, abs(float(ref)))
+
+
+def test_describing_functions_closed_forms():
+    A, w = 0.9, 2.0
+    assert describing_function(Relay("ideal", amplitude=2.0), A, w) == pytest.approx(8 / (math.pi * A))
+    tc = Relay("two_channel", amplitude=1.0, integral_amplitude=2.0)
+    assert tc.describing_function(A, w) == pytest.approx(4 / (math.pi * A) * (1 - 2j))
+    assert tc.predicted_phase(A, w) == pytest.approx(-math.pi + math.atan(2.0))
+    fo = Relay("fo_integrator", alpha=1.5)
+    assert fo.predicted_phase(A, w) == pytest.approx(-math.pi + 1.5 * math.pi / 2)
+
+
+def test_table51_integer_plant_every_variant_and_refinement():
+    G = fracpp.tf(INTEGER_PLANT)
+    relays = [Relay("ideal"), Relay("hysteresis", hysteresis=0.1), Relay("delay", delay=1.0), Relay("integrator"),
+              Relay("two_channel", integral_amplitude=2.0), Relay("fo_integrator", alpha=0.8)]
+    results = [relay_experiment(G, r, dt=0.01) for r in relays]
+    for r in results:
+        _check_point(r, G, 1e-3, 0.1)
+        # integer-order FOPDT from this one point (eqs. 3.43-3.44) with the true K: within 2 %
+        f = fopdt_from_relays(r, K=12.8, alpha=1)
+        assert f.success, f.message
+        assert f.T == pytest.approx(16.7, rel=0.02)
+        assert f.L == pytest.approx(1.0, rel=0.02)
+        # the describing-function view is reported beside it
+        assert r.df_phase == pytest.approx(r.relay.predicted_phase(r.amplitude, r.omega))
+    f = fopdt_from_relays(results, K=12.0, alpha=1, refine=True)
+    assert f.success and f.refined, f.message
+    assert f.K == pytest.approx(12.8, rel=0.005)
+    assert f.T == pytest.approx(16.7, rel=0.005)
+    assert f.L == pytest.approx(1.0, rel=0.005)
+    assert isinstance(f.model, fracpp.Fotf) and f.model.delay == pytest.approx(f.L)
+
+
+@pytest.mark.parametrize("alpha", [0.1, 0.7, 1.3, 1.9])
+def test_table52_fo_integrator_relay_sweep(alpha):
+    G = fracpp.tf(INTEGER_PLANT)
+    r = relay_experiment(G, Relay("fo_integrator", alpha=alpha), dt=0.05 if alpha > 1.4 else 0.01, t_max=20000)
+    _check_point(r, G, 1e-2, 1.0)
+    assert r.df_phase == pytest.approx(-math.pi + alpha * math.pi / 2)
+
+
+@pytest.mark.parametrize("noise", [0.0, 0.007])
+def test_table53_fo_plant_four_parameters(noise):
+    # noise 0.007 is 1 % of the output's oscillation amplitude (about 0.7)
+    G = fracpp.tf(FO_PLANT)
+    eps = 0.05 if noise else 0.0
+    relays = [Relay("hysteresis", hysteresis=eps) if eps else Relay("ideal"), Relay("hysteresis", hysteresis=0.1),
+              Relay("integrator", hysteresis=eps), Relay("delay", delay=0.5, hysteresis=eps),
+              Relay("biased", bias=0.2, hysteresis=eps)]
+    res = [relay_experiment(G, r, dt=0.002, noise=noise, seed=3, min_periods=6) for r in relays]
+    for r in res:
+        _check_point(r, G, 5e-3, 0.3)
+        if noise:
+            assert r.noise_level == pytest.approx(noise, rel=0.1)
+    # T, alpha, L from the ideal and hysteresis points (eqs. 3.71-3.72, 3.68) with the true K
+    f0 = fopdt_from_relays(res[:2], K=12.8)
+    assert f0.success, f0.message
+    tol = 0.03 if noise else 0.01
+    assert f0.T == pytest.approx(16.7, rel=tol)
+    assert f0.alpha == pytest.approx(0.5, rel=tol)
+    assert f0.L == pytest.approx(1.0, rel=tol)
+    # all four from the experiments alone (K refined from Shen's ratio)
+    f = fopdt_from_relays(res, refine=True)
+    assert f.success, f.message
+    assert f.shen_gain is not None
+    for value, truth in ((f.K, 12.8), (f.T, 16.7), (f.alpha, 0.5), (f.L, 1.0)):
+        assert value == pytest.approx(truth, rel=tol)
+
+
+def test_fopdt_from_points_closed_form_roundtrip():
+    # points of the exact model: the two-point solution recovers it
+    K, T, a, L = 3.0, 5.0, 0.7, 0.4
+    w = np.array([0.3, 2.0])
+    G = K * np.exp(-1j * w * L) / (T * (1j * w) ** a + 1)
+    f = fopdt_from_points(K, w, G)
+    assert f.success
+    assert (f.T, f.alpha, f.L) == pytest.approx((T, a, L), rel=1e-9)
+
+
+class ZohPlant:
+    """A live-source stand-in: exact ZOH sampling of K e^{-d dt s}/(T s + 1) around y = 20."""
+
+    def __init__(self, K, T, d, dt):
+        self.dt = dt
+        self.a = math.exp(-dt / T)
+        self.K = K
+        self.x = 0.0
+        self.buf = [0.0] * d
+        self.time = 0.0
+
+    def step(self, u):
+        self.buf.append(u)
+        ud = self.buf.pop(0)
+        self.x = self.a * self.x + (1 - self.a) * self.K * ud
+        self.time += self.dt
+        return 20.0 + self.x
+
+
+def test_live_source_with_negative_gain_and_auto_sign():
+    src = ZohPlant(-3.0, 16.7, 100, 0.01)
+    r = relay_experiment(src, Relay("hysteresis", hysteresis=0.02), sign="auto", t_max=500)
+    assert r.success, r.message
+    assert r.sign == -1
+    assert r.reference == pytest.approx(20.0)
+    G = fracpp.tf("-3*exp(-s)/(16.7*s + 1)")
+    _check_point(r, G, 1e-3, 0.1)
+
+
+def test_bad_experiments_are_results_not_exceptions():
+    G = fracpp.tf(INTEGER_PLANT)
+    r = relay_experiment(G, Relay("ideal"), dt=0.01, sign=-1, t_max=100)
+    assert not r.success and "no oscillation" in r.message
+    r = relay_experiment(G, Relay("ideal"), dt=0.01, y_limits=(-0.5, 0.5))
+    assert not r.success and "saturation" in r.message
+    r = relay_experiment(G, Relay("ideal"), dt=0.01, t_max=8)
+    assert not r.success and "time limit" in r.message
+    f = fopdt_from_relays(r)
+    assert not f.success and f.model is None
+
+
+def test_bad_arguments_raise_value_error():
+    G = fracpp.tf(INTEGER_PLANT)
+    with pytest.raises(ValueError, match="dt"):
+        relay_experiment(G, Relay("ideal"))
+    with pytest.raises(ValueError, match="sign"):
+        relay_experiment(G, Relay("ideal"), dt=0.01, sign=2)
+    with pytest.raises(ValueError, match="source"):
+        relay_experiment(object(), Relay("ideal"), dt=0.01)
+    with pytest.raises(ValueError, match="t_max"):
+        relay_experiment(G, Relay("ideal"), dt=0.01, t_max=-1)
+    with pytest.raises(ValueError, match="y_limits"):
+        relay_experiment(G, Relay("ideal"), dt=0.01, y_limits=(1, 0))

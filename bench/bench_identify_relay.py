@@ -59,9 +59,12 @@ def table51():
         df = fracpp.identify.fopdt_from_points(12.8, [r.omega], [r.df_estimate], alpha=1)
         print(f"{rel.kind:<14}{r.period:8.3f}{me:11.2e}{pe:10.2e}d{pct(f.T, 16.7):9.3f}{pct(f.L, 1.0):9.3f}"
               f"{pct(df.T, 16.7):11.2f}{DISS_T_ERR[rel.kind]:9.2f}{sec:8.3f}")
-    rb, _ = timed(G1, Relay("biased", bias=0.2), dt=0.01, settle_periods=30)
+    rb, _ = timed(G1, Relay("biased", bias=0.2), dt=0.002, settle_periods=30, min_periods=6)
+    f0 = fopdt_from_relays(res + [rb], alpha=1)
+    print(f"Shen K (biased relay, dt 0.002) = {rb.dc_gain:.5f} ({pct(rb.dc_gain, 12.8):+.4f} %); with it, all points: "
+          f"T {pct(f0.T, 16.7):+.3f} %, L {pct(f0.L, 1.0):+.3f} %")
     f = fopdt_from_relays(res + [rb], alpha=1, refine=True)
-    print(f"Shen K = {rb.dc_gain:.4f} ({pct(rb.dc_gain, 12.8):+.2f} %); refined: K {pct(f.K, 12.8):+.3f} %, "
+    print(f"refined: K {pct(f.K, 12.8):+.3f} %, "
           f"T {pct(f.T, 16.7):+.3f} %, L {pct(f.L, 1.0):+.3f} % ({f.evaluations} evaluations)")
 
 

@@ -180,8 +180,11 @@ TEST(RelayExperiment, Table51RefinementWithinHalfPercent) {
   std::vector<fracpp::FrequencyPoint> points;
   auto b = relay(RelayKind::biased);
   b.bias = 0.2;
-  const auto rb = run(plant, b, 0.01, 0.0, 30, 4);  // the mean settles with the plant's 16.7 s
+  // The mean settles with the plant's 16.7 s; a finer sample period keeps the duty cycle's
+  // quantisation (one sample per switch) small against the small mean input of the limit cycle.
+  const auto rb = run(plant, b, 0.002, 0.0, 30, 6);
   ASSERT_TRUE(rb.success) << rb.message;
+  EXPECT_NEAR(rb.shen_gain, 12.8, 0.005 * 12.8);  // Shen's ratio, eq. 3.69
   for (const auto& p : table51_relays()) {
     const auto r = run(plant, p, 0.01);
     ASSERT_TRUE(r.success) << r.message;
@@ -190,7 +193,8 @@ TEST(RelayExperiment, Table51RefinementWithinHalfPercent) {
   }
   const auto e = fracpp::fopdt_from_points(rb.shen_gain, {points[0], points[3]}, 1.0);
   ASSERT_TRUE(e.success) << e.message;
-  EXPECT_NEAR(rb.shen_gain, 12.8, 0.03 * 12.8);
+  EXPECT_NEAR(e.T, 16.7, 0.02 * 16.7);
+  EXPECT_NEAR(e.L, 1.0, 0.02);
   const auto rf = fracpp::refine_fopdt(e, cycles, std::vector<bool>(cycles.size(), false),
                                        [] { fracpp::FopdtRefineOptions o; o.fixed_alpha = 1.0; o.n_harmonics = 1; o.use_dc = false; return o; }());
   ASSERT_TRUE(rf.success) << rf.message;
@@ -303,4 +307,30 @@ TEST(RelayExperiment, FailuresAreResults) {
   EXPECT_EQ(r5.sign, -1);
   const cd truth = neg.evaluate(cd(0.0, r5.cycle.omega));
   EXPECT_LT(std::abs(r5.cycle.g / truth - 1.0), 1e-3);
+}
+
+TEST(LimitCycleAnalysis, ExactHarmonicsOfKnownPeriodicSignals) {
+  // u = cos(w t) + 0.3 cos(3 w t), y = 2 cos(w t - 0.5) + 0.1 cos(3 w t + 1): Y1 / U1 = 2 e^{-0.5 j}
+  // over whole periods, with a period that is not a multiple of dt. u is sampled and held, so its
+  // exact first harmonic over whole periods is that of the held signal; y is smooth.
+  const double dt = 0.01, w = 2.0 * kPi / 3.14159;
+  const Eigen::Index n = 6000;
+  Eigen::VectorXd u(n), y(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double t = k * dt;
+    u(k) = std::cos(w * t) + 0.3 * std::cos(3.0 * w * t);
+    y(k) = 2.0 * std::cos(w * t - 0.5) + 0.1 * std::cos(3.0 * w * t + 1.0);
+  }
+  fracpp::LimitCycleOptions o;
+  o.settle_periods = 1;
+  const auto c = fracpp::analyze_limit_cycle(dt, u, y, o);
+  ASSERT_TRUE(c.success) << c.message;
+  EXPECT_NEAR(c.period, 3.14159, 1e-6);
+  // The held input's first harmonic is the sampled cosine's times the hold's e^{-j w dt/2} sinc.
+  const double x = w * dt / 2.0;
+  const cd hold = std::polar(std::sin(x) / x, -x);
+  EXPECT_LT(std::abs(c.g * hold - std::polar(2.0, -0.5)), 1e-5);
+  EXPECT_NEAR(std::abs(c.y_harmonics(3)), 0.1, 1e-5);
+  EXPECT_NEAR(c.distortion, 0.05, 1e-5);
+  EXPECT_NEAR(c.amplitude, 2.0, 0.1);  // half peak-to-peak of the sum
 }

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import fracpp
-from fracpp.identify import Relay, relay_experiment, fopdt_from_relays, fopdt_from_points, describing_function
+from fracpp.identify import (Relay, relay_experiment, fopdt_from_relays, fopdt_from_points, describing_function,
+                             analyze_limit_cycle)
 
 INTEGER_PLANT = "12.8*exp(-s)/(16.7*s + 1)"
 FO_PLANT = "12.8*exp(-s)/(16.7*s^0.5 + 1)"
@@ -74,6 +75,16 @@ def test_table51_integer_plant_every_variant_and_refinement():
         assert f.L == pytest.approx(1.0, rel=0.02)
         # the describing-function view is reported beside it
         assert r.df_phase == pytest.approx(r.relay.predicted_phase(r.amplitude, r.omega))
+    # Shen's ratio from a biased relay (eq. 3.69); dt = 0.002 keeps the duty cycle's quantisation
+    # small against the limit cycle's small mean input
+    rb = relay_experiment(G, Relay("biased", bias=0.2), dt=0.002, settle_periods=30, min_periods=6)
+    assert rb.success, rb.message
+    assert rb.dc_gain == pytest.approx(12.8, rel=0.005)
+    f = fopdt_from_relays(results + [rb], alpha=1)
+    assert f.success and not f.refined
+    assert f.K == pytest.approx(12.8, rel=0.005)
+    assert f.T == pytest.approx(16.7, rel=0.02)
+    assert f.L == pytest.approx(1.0, rel=0.02)
     f = fopdt_from_relays(results, K=12.0, alpha=1, refine=True)
     assert f.success and f.refined, f.message
     assert f.K == pytest.approx(12.8, rel=0.005)
@@ -181,3 +192,22 @@ def test_bad_arguments_raise_value_error():
         relay_experiment(G, Relay("ideal"), dt=0.01, t_max=-1)
     with pytest.raises(ValueError, match="y_limits"):
         relay_experiment(G, Relay("ideal"), dt=0.01, y_limits=(1, 0))
+
+
+def test_analyze_limit_cycle_of_known_periodic_signals():
+    # y = 2 cos(w t - 0.5) + 0.1 cos(3 w t + 1) against a held u = cos(w t) + 0.3 cos(3 w t):
+    # G * hold = 2 e^{-0.5 j}, hold = e^{-j w dt/2} sinc(w dt/2) (the zero-order hold's harmonic)
+    dt, P = 0.01, 3.14159
+    w = 2 * math.pi / P
+    t = np.arange(6000) * dt
+    u = np.cos(w * t) + 0.3 * np.cos(3 * w * t)
+    y = 2 * np.cos(w * t - 0.5) + 0.1 * np.cos(3 * w * t + 1)
+    c = analyze_limit_cycle(u, y, dt, settle_periods=1)
+    assert c.success, c.message
+    x = w * dt / 2
+    assert abs(c.G * np.exp(-1j * x) * math.sin(x) / x - 2 * np.exp(-0.5j)) < 1e-5
+    assert c.period == pytest.approx(P, rel=1e-6)
+    flat = analyze_limit_cycle(np.zeros(100), np.ones(100), dt)
+    assert not flat.success and "no oscillation" in flat.message
+    with pytest.raises(ValueError, match="same length"):
+        analyze_limit_cycle(np.zeros(10), np.zeros(11), dt)

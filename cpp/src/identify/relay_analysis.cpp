@@ -116,8 +116,10 @@ bool select_window(const Cycles& c, double dt, const LimitCycleOptions& o, std::
   std::vector<double> lasta(c.amplitudes.end() - o.min_periods, c.amplitudes.end());
   std::vector<double> lastm(c.means.end() - o.min_periods, c.means.end());
   const double pref = median_of(lastp), aref = median_of(lasta), mref = median_of(lastm);
-  const double tol = o.rtol + 4.0 * c.noise / aref;
-  const double tol_p = tol + 2.0 * dt / pref;
+  // Sampling quantises the relay's switching instants: periods, amplitudes and means of the
+  // cycles of a sampled loop vary by about dt / P even when the oscillation is sustained.
+  const double tol_p = o.rtol + 4.0 * c.noise / aref + 2.0 * dt / pref;
+  const double tol = tol_p + 2.0 * dt / pref;
   count = 0;
   std::size_t i = m;
   while (i > static_cast<std::size_t>(o.settle_periods) && count < o.max_periods) {

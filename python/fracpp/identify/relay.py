@@ -13,7 +13,7 @@ import numpy as np
 from .. import _core
 from ..lti import Fotf
 
-__all__ = ["Relay", "RelayResult", "relay_experiment", "describing_function"]
+__all__ = ["Relay", "RelayResult", "LimitCycle", "relay_experiment", "describing_function", "analyze_limit_cycle"]
 
 _KINDS = ("ideal", "hysteresis", "delay", "integrator", "two_channel", "biased", "fo_integrator")
 
@@ -292,3 +292,47 @@ def relay_experiment(source, relay, dt=None, t_max=1000.0, min_periods=4, settle
             baseline_samples=10 if baseline_samples is None else int(baseline_samples), **common)
         return RelayResult(raw, relay)
     raise ValueError("source must be a SISO fracpp.Fotf or an object with dt and step(u)")
+
+
+class LimitCycle:
+    """Result of :func:`analyze_limit_cycle`: ``success``, ``message``, ``period``, ``omega``,
+    ``n_periods``, ``window``, ``amplitude``, ``u_amplitude``, ``G`` (Y1 / U1), ``u_harmonics``,
+    ``y_harmonics``, ``distortion``, ``u_distortion``, ``noise_level``, ``cycle_periods``,
+    ``cycle_amplitudes`` (see :class:`RelayResult`)."""
+
+    def __init__(self, c):
+        self._cycle = c
+        self.success = bool(c.success)
+        self.message = c.message
+        for name in ("period", "omega", "n_periods", "amplitude", "u_amplitude", "distortion", "u_distortion",
+                     "noise_level"):
+            setattr(self, name, getattr(c, name))
+        self.window = (c.t_start, c.t_end)
+        self.G = complex(c.g) if self.success else complex(math.nan, math.nan)
+        self.u_harmonics = np.asarray(c.u_harmonics)
+        self.y_harmonics = np.asarray(c.y_harmonics)
+        self.cycle_periods = np.asarray(c.cycle_periods)
+        self.cycle_amplitudes = np.asarray(c.cycle_amplitudes)
+
+    def __repr__(self):
+        if not self.success:
+            return f"LimitCycle(success=False, message={self.message!r})"
+        return f"LimitCycle(period={self.period:.6g}, |G|={abs(self.G):.6g}, n_periods={self.n_periods})"
+
+
+def analyze_limit_cycle(u, y, dt, min_periods=4, settle_periods=2, rtol=5e-3, n_harmonics=15, max_periods=200):
+    """Limit-cycle analysis of recorded samples (e.g. a relay test logged elsewhere).
+
+    ``u[k]`` is the input held on ``[k dt, (k+1) dt)``, ``y[k]`` the output measured at ``k dt``.
+    Detects the sustained oscillation (cycles from the output's upward centre crossings; the most
+    recent cycles whose periods, amplitudes and means agree within ``rtol``), then the harmonics
+    over those whole periods: ``G = Y1 / U1``. Returns a :class:`LimitCycle` (``success=False``
+    with the reason when there is no sustained oscillation).
+    """
+    u = np.ascontiguousarray(u, dtype=float).reshape(-1)
+    y = np.ascontiguousarray(y, dtype=float).reshape(-1)
+    if u.shape != y.shape:
+        raise ValueError(f"u and y must have the same length, got {u.size} and {y.size}")
+    c = _core.analyze_limit_cycle(float(dt), u, y, int(min_periods), int(settle_periods), float(rtol),
+                                  int(n_harmonics), int(max_periods))
+    return LimitCycle(c)

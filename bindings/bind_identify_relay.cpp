@@ -22,11 +22,12 @@ class PySampleSource final : public SampleSource {
   PySampleSource(py::object obj, double dt) : obj_(std::move(obj)), step_(obj_.attr("step")), dt_(dt) {}
   double dt() const override { return dt_; }
   double step(double u) override {
-    py::object y = step_(u);
+    py::object y = step_(u);  // a Python exception (device fault) propagates
     try {
       return y.cast<double>();
     } catch (const py::cast_error&) {
-      throw std::runtime_error("source.step(u) must return a float");
+      throw std::invalid_argument("source.step(u) must return a float, got " +
+                                  std::string(py::str(py::type::of(y).attr("__name__"))));
     }
   }
 

@@ -211,3 +211,35 @@ def test_analyze_limit_cycle_of_known_periodic_signals():
     assert not flat.success and "no oscillation" in flat.message
     with pytest.raises(ValueError, match="same length"):
         analyze_limit_cycle(np.zeros(10), np.zeros(11), dt)
+
+
+class DeviceFault(Exception):
+    pass
+
+
+class FaultySource:
+    dt = 0.1
+
+    def __init__(self, fail_at, value=0.0):
+        self.k, self.fail_at, self.value = 0, fail_at, value
+
+    def step(self, u):
+        self.k += 1
+        if self.k >= self.fail_at:
+            raise DeviceFault("link lost")
+        return self.value
+
+
+def test_live_source_faults_propagate_and_bad_output_is_value_error():
+    with pytest.raises(DeviceFault, match="link lost"):
+        relay_experiment(FaultySource(20), Relay("ideal"), t_max=100)
+
+    class Text(FaultySource):
+        def step(self, u):
+            return "hot"
+
+    with pytest.raises(ValueError, match="float"):
+        relay_experiment(Text(10**9), Relay("ideal"), t_max=100)
+    # a source that never responds: no oscillation, as a result
+    r = relay_experiment(FaultySource(10**9, 1.0), Relay("ideal"), t_max=30)
+    assert not r.success and "no oscillation" in r.message

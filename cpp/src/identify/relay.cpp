@@ -1,5 +1,6 @@
 #include "fracpp/identify/relay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>

@@ -338,7 +338,9 @@ RelayExperimentResult run_relay_experiment(SampleSource& source, const RelayPara
         return false;
       }
       return true;
-    } catch (const std::exception& e) {
+    } catch (const std::runtime_error& e) {
+      // numerical failure of a simulated source; other exceptions (a device fault, an
+      // interrupt, misuse) propagate to the caller
       err = std::string("the source failed: ") + e.what();
       return false;
     }

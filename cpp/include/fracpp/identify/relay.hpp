@@ -228,7 +228,8 @@ struct RelayExperimentResult {
 /// Runs relay + source in closed loop, sample by sample, until the oscillation is sustained for
 /// options.cycle.min_periods whole periods after the settling cycles (checked as cycles complete),
 /// or t_max. Never throws for an experiment that fails (the message says why: no oscillation,
-/// saturation, chattering, source failure, time limit); throws on invalid options.
+/// saturation, chattering, a std::runtime_error of the source, time limit); throws on invalid
+/// options. Other exceptions from source.step() (a device fault) propagate.
 RelayExperimentResult run_relay_experiment(SampleSource& source, const RelayParameters& relay,
                                            const RelayExperimentOptions& options = {});
 

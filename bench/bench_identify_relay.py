@@ -95,12 +95,16 @@ def table53():
     for noise in (0.0, 0.007):
         eps = 0.05 if noise else 0.0
         res = [relay_experiment(G05, r, dt=0.002, noise=noise, seed=3, min_periods=6) for r in fo_relays(eps)]
+        fo15 = relay_experiment(G05, Relay("fo_integrator", alpha=1.5, hysteresis=eps), dt=0.01, noise=noise,
+                                seed=4, t_max=5000)
         f0 = fopdt_from_relays(res[:2], K=12.8)
         f1 = fopdt_from_relays(res)
         t0 = time.perf_counter()
         f2 = fopdt_from_relays(res, refine=True)
         sec = time.perf_counter() - t0
-        for name, f in (("two points, true K", f0), ("Shen K + two points", f1), ("refined", f2)):
+        f3 = fopdt_from_relays(res + [fo15], refine=True)
+        for name, f in (("two points, true K", f0), ("Shen K + two points", f1), ("refined", f2),
+                        ("refined + FO relay 1.5", f3)):
             print(f"noise {noise:5.3f} {name:<22} K {pct(f.K, 12.8):+8.3f}  T {pct(f.T, 16.7):+8.3f}  "
                   f"alpha {pct(f.alpha, 0.5):+8.3f}  L {pct(f.L, 1.0):+8.3f}")
         print(f"   refinement {sec * 1e3:.1f} ms, {f2.evaluations} evaluations")

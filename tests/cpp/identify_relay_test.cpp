@@ -245,6 +245,13 @@ TEST(RelayExperiment, Table53FoPlantFourParameters) {
     cycles.push_back(r.cycle);
     points.push_back({r.cycle.omega, r.cycle.g});
   }
+  // The FO-integrator relay reaches a low-frequency point (phase -45 deg), which conditions K.
+  auto fo = relay(RelayKind::fo_integrator);
+  fo.alpha = 1.5;
+  const auto rfo = run(plant, fo, 0.01, 0.0, 2, 4, 5000.0);
+  ASSERT_TRUE(rfo.success) << rfo.message;
+  EXPECT_LT(std::abs(rfo.cycle.g / plant.evaluate(cd(0.0, rfo.cycle.omega)) - 1.0), 2e-3);
+  cycles.push_back(rfo.cycle);
   const auto e = fracpp::fopdt_from_points(12.8, {points[0], points[1]});
   ASSERT_TRUE(e.success) << e.message;
   EXPECT_NEAR(e.T, 16.7, 0.01 * 16.7);

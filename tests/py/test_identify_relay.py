@@ -110,6 +110,9 @@ def test_table53_fo_plant_four_parameters(noise):
               Relay("integrator", hysteresis=eps), Relay("delay", delay=0.5, hysteresis=eps),
               Relay("biased", bias=0.2, hysteresis=eps)]
     res = [relay_experiment(G, r, dt=0.002, noise=noise, seed=3, min_periods=6) for r in relays]
+    # the FO-integrator relay reaches a low-frequency point (phase -45 deg), which conditions K
+    res.append(relay_experiment(G, Relay("fo_integrator", alpha=1.5, hysteresis=eps), dt=0.01, noise=noise,
+                                seed=4, t_max=5000))
     for r in res:
         _check_point(r, G, 5e-3, 0.3)
         if noise:

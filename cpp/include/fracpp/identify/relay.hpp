@@ -181,11 +181,13 @@ struct LimitCycle {
 
 /// Finds sustained oscillation in uniformly sampled records and measures it: cycles from the
 /// upward crossings of y through its centre (Schmitt trigger, band 0.3 of the amplitude, crossing
-/// time interpolated), the most recent cycles whose periods and amplitudes agree within rtol
-/// (plus 4 noise standard deviations relative to the amplitude), then the harmonics over that
+/// time interpolated), the most recent cycles whose periods, amplitudes and means agree within
+/// rtol (plus 4 noise standard deviations relative to the amplitude, plus the 2-4 dt / P by which
+/// sampled switching instants make sustained cycles differ), then the harmonics over that
 /// window: u exactly (zero-order hold), y by the trapezoidal rule with linear interpolation at the
-/// window's ends (spectrally accurate for a smooth periodic signal). Failure (no oscillation,
-/// not sustained, too few periods) is reported in success / message.
+/// window's ends (spectrally accurate for a smooth periodic signal), with the window's linear
+/// drift removed (options.detrend). Failure (no oscillation, not sustained, too few periods) is
+/// reported in success / message.
 LimitCycle analyze_limit_cycle(double dt, const Eigen::Ref<const Eigen::VectorXd>& u,
                                const Eigen::Ref<const Eigen::VectorXd>& y,
                                const LimitCycleOptions& options = {});

@@ -244,8 +244,9 @@ TEST(PeltierDecoder, ClassifiesErrorsAndResynchronises) {
   EXPECT_EQ(feed({0x05, 0x01, 0x01, 0x07, 0x7A, 0x00}), 0);
   EXPECT_EQ(dec.last_error(), pt::DecodeError::too_short);
   // One flipped bit in the CRC.
+  ASSERT_EQ(good.size(), 10u);  // 3 header + 3 payload + 2 CRC, one COBS code byte, delimiter
   Bytes bad = good;
-  bad[bad.size() - 2] ^= 0x10;
+  bad[8] ^= 0x10;  // the CRC's high byte
   EXPECT_EQ(feed(bad), 0);
   EXPECT_EQ(dec.last_error(), pt::DecodeError::crc);
   EXPECT_EQ(dec.errors(), 4u);

@@ -13,7 +13,8 @@ class Hardware {
  public:
   virtual uint32_t millis() = 0;                                 // monotonic device time
   virtual void write_outputs(int16_t u1, int16_t u2) = 0;        // -255..255 PWM counts
-  // One MLX90614 read (object and ambient, raw 0.02 K); false on bus timeout or PEC error.
+  // One MLX90614 read (object and ambient, raw 0.02 K); false on bus timeout, PEC error or
+  // the sensor's own error flag (bit 15 of the object reading).
   virtual bool read_sensor(uint8_t index, uint16_t* object_raw, uint16_t* ambient_raw) = 0;
   virtual void write_bytes(const uint8_t* data, size_t n) = 0;   // to the serial line
   virtual uint32_t board_id() = 0;
@@ -28,8 +29,27 @@ constexpr uint8_t kFirmwareMajor = 1;
 constexpr uint8_t kFirmwareMinor = 0;
 constexpr uint8_t kFirmwarePatch = 0;
 
+// Timing of the core (docs/protocol.md, "Timing").
+constexpr uint16_t kSensorPeriodMs = 4;     // one sensor read per period, round robin (16 ms a sweep)
+constexpr uint8_t kSensorErrorLimit = 3;    // consecutive failed reads of a sensor that trip fault_sensor_error
+constexpr uint16_t kStreamMinMs = 10;       // STREAM period bounds (0 stops streaming)
+constexpr uint16_t kStreamMaxMs = 60000;
+constexpr uint16_t kLeaseFloorMs = 5;       // SET_CONFIG may not set lease_min_ms below it
+constexpr uint16_t kStaleFloorMs = 50;      // nor stale_ms below it (a sweep is 16 ms)
+
+// The defaults in force after begin(): output_limit 255, slew_limit 0 (none), T_max 70 degC,
+// T_min 5 degC, leases 10 .. 10000 ms, stale after 500 ms.
 Config default_config();
 
+// Replies (type = command | kReplyBit, the command's seq, version kProtocolVersion):
+//   payload[0] = Status; then, only when the status is ok, the command's reply data
+//   (HELLO: HelloInfo; SET_AND_READ and SAMPLE: Sample; SET_CONFIG: Config as applied).
+//   Status::faulted is followed by the u16 fault bits; Status::bad_version by the device's
+//   protocol version (u8). Every other non-ok status has no further bytes.
+// Safety: outputs are non-zero only while armed and unfaulted. A fault latches, disarms and cuts
+// the outputs at once (no slew); CLEAR_FAULT clears only when no interlock condition holds,
+// and the host must ARM again. Lease expiry zeroes the outputs and sets state_lease_expired
+// until the next accepted SET_OUT/SET_AND_READ.
 class DeviceCore {
  public:
   explicit DeviceCore(Hardware& hardware);
@@ -47,9 +67,22 @@ class DeviceCore {
   const Config& config() const { return config_; }
   uint32_t frames_received() const { return frames_received_; }
   uint32_t decode_errors() const { return decoder_.errors(); }
+  bool lease_expired() const { return lease_expired_; }
+  uint16_t stream_period_ms() const { return stream_period_ms_; }
 
  private:
-  // Implementation details are the core's; this layout is a suggestion, not a contract.
+  void handle(const Frame& in);
+  void reply(const Frame& in, Status status, const uint8_t* data, size_t n);
+  void reply_status(const Frame& in, Status status);
+  void send(uint8_t type, uint8_t seq, const uint8_t* payload, size_t n);
+  void fill_sample(Sample* s);
+  bool accept_set_out(const Frame& in, uint32_t now);
+  uint16_t conditions(uint32_t now, uint8_t* sensor, uint16_t* value) const;
+  void check_interlocks(uint32_t now);
+  void cut_outputs();
+  void update_outputs(uint32_t now);
+  void read_next_sensor(uint32_t now);
+
   Hardware& hw_;
   FrameDecoder decoder_;
   Config config_{};
@@ -57,7 +90,10 @@ class DeviceCore {
   uint16_t fault_bits_ = 0;
   int16_t target_[kOutputs] = {0, 0};
   int16_t applied_[kOutputs] = {0, 0};
+  int16_t written_[kOutputs] = {0, 0};
+  bool outputs_written_ = false;
   uint32_t lease_deadline_ms_ = 0;
+  bool lease_active_ = false;
   bool lease_expired_ = false;
   uint32_t last_slew_ms_ = 0;
   uint16_t stream_period_ms_ = 0;
@@ -69,6 +105,8 @@ class DeviceCore {
   uint16_t object_raw_[kSensors] = {0, 0, 0, 0};
   uint16_t ambient_raw_[kSensors] = {0, 0, 0, 0};
   uint8_t sensor_flags_[kSensors] = {0, 0, 0, 0};
+  uint8_t failures_[kSensors] = {0, 0, 0, 0};
+  bool have_reading_[kSensors] = {false, false, false, false};
   uint32_t last_good_ms_[kSensors] = {0, 0, 0, 0};
   uint32_t frames_received_ = 0;
 };

@@ -1,0 +1,543 @@
+// The device core against a fake board with a manual clock. The expectations are the rules of
+// docs/protocol.md (replies, arming, leases, limits, interlocks, timing), not recorded output.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "fracpp/peltier/device_core.hpp"
+
+namespace pt = fracpp::peltier;
+using Bytes = std::vector<uint8_t>;
+
+namespace {
+
+// 25 degC in MLX90614 units: (273.15 + 25) / 0.02.
+constexpr uint16_t kRoom = 14908;
+
+class FakeBoard final : public pt::Hardware {
+ public:
+  uint32_t now = 0;
+  int16_t out[2] = {99, 99};  // not yet written
+  int writes = 0;
+  uint16_t object[pt::kSensors] = {kRoom, kRoom, kRoom, kRoom};
+  uint16_t ambient[pt::kSensors] = {kRoom - 50, kRoom - 50, kRoom - 50, kRoom - 50};
+  bool fail[pt::kSensors] = {false, false, false, false};
+  std::vector<uint8_t> reads;      // sensor index per read
+  std::vector<pt::Frame> frames;   // everything the device sent
+  pt::FrameDecoder decoder;
+  pt::ResetCause cause = pt::ResetCause::watchdog;
+
+  uint32_t millis() override { return now; }
+  void write_outputs(int16_t u1, int16_t u2) override {
+    out[0] = u1;
+    out[1] = u2;
+    ++writes;
+  }
+  bool read_sensor(uint8_t index, uint16_t* o, uint16_t* a) override {
+    reads.push_back(index);
+    if (fail[index]) return false;
+    *o = object[index];
+    *a = ambient[index];
+    return true;
+  }
+  void write_bytes(const uint8_t* data, size_t n) override {
+    for (size_t k = 0; k < n; ++k)
+      if (decoder.push(data[k])) frames.push_back(decoder.frame());
+  }
+  uint32_t board_id() override { return 0xC0FFEE01u; }
+  uint8_t sensor_address(uint8_t index) override { return static_cast<uint8_t>(0x5A + index); }
+  pt::ResetCause reset_cause() override { return cause; }
+};
+
+class Device : public ::testing::Test {
+ protected:
+  FakeBoard board;
+  pt::DeviceCore core{board};
+  uint8_t seq = 0;
+
+  void SetUp() override {
+    core.begin();
+  }
+
+  // Send one command frame; return the device's reply to it.
+  pt::Frame command(pt::MsgType type, const Bytes& payload = {}, uint8_t version = pt::kProtocolVersion) {
+    return raw_command(static_cast<uint8_t>(type), payload, version);
+  }
+  pt::Frame raw_command(uint8_t type, const Bytes& payload, uint8_t version = pt::kProtocolVersion) {
+    pt::Frame f{};
+    f.version = version;
+    f.type = type;
+    f.seq = ++seq;
+    f.length = static_cast<uint8_t>(payload.size());
+    for (size_t k = 0; k < payload.size(); ++k) f.payload[k] = payload[k];
+    uint8_t buf[pt::kMaxEncoded];
+    const size_t n = pt::encode_frame(f, buf, sizeof(buf));
+    const size_t before = board.frames.size();
+    for (size_t k = 0; k < n; ++k) core.on_byte(buf[k]);
+    EXPECT_EQ(board.frames.size(), before + 1) << "exactly one reply";
+    const pt::Frame r = board.frames.back();
+    EXPECT_EQ(r.type, type | pt::kReplyBit);
+    EXPECT_EQ(r.seq, f.seq);
+    EXPECT_EQ(r.version, pt::kProtocolVersion);
+    EXPECT_GE(r.length, 1);
+    return r;
+  }
+  static pt::Status status(const pt::Frame& r) { return static_cast<pt::Status>(r.payload[0]); }
+
+  static Bytes set_out_payload(int16_t u1, int16_t u2, uint16_t lease) {
+    pt::SetOut v{u1, u2, lease};
+    uint8_t b[6];
+    pt::pack_set_out(v, b, sizeof(b));
+    return Bytes(b, b + 6);
+  }
+  pt::Status set_out(int16_t u1, int16_t u2, uint16_t lease = 1000) {
+    return status(command(pt::MsgType::set_out, set_out_payload(u1, u2, lease)));
+  }
+  pt::Sample sample() {
+    const pt::Frame r = command(pt::MsgType::sample);
+    EXPECT_EQ(status(r), pt::Status::ok);
+    pt::Sample s{};
+    EXPECT_TRUE(pt::unpack_sample(r.payload + 1, r.length - 1u, &s));
+    return s;
+  }
+  pt::Config hello_config() {
+    const pt::Frame r = command(pt::MsgType::hello);
+    pt::HelloInfo h{};
+    EXPECT_TRUE(pt::unpack_hello(r.payload + 1, r.length - 1u, &h));
+    return h.config;
+  }
+  pt::Frame set_config(const pt::Config& c) {
+    uint8_t b[32];
+    const size_t n = pt::pack_config(c, b, sizeof(b));
+    return command(pt::MsgType::set_config, Bytes(b, b + n));
+  }
+  // Advance the clock to now + ms, polling every step ms.
+  void run(uint32_t ms, uint32_t step = 1) {
+    for (uint32_t t = 0; t < ms; t += step) {
+      board.now += step;
+      core.poll();
+    }
+  }
+  std::vector<pt::Frame> unsolicited(pt::MsgType type) const {
+    std::vector<pt::Frame> v;
+    for (const auto& f : board.frames)
+      if (f.type == static_cast<uint8_t>(type)) v.push_back(f);
+    return v;
+  }
+  void arm() { ASSERT_EQ(status(command(pt::MsgType::arm)), pt::Status::ok); }
+};
+
+}  // namespace
+
+TEST_F(Device, BeginSendsBootAndStartsSafe) {
+  ASSERT_EQ(board.frames.size(), 1u);
+  const pt::Frame& b = board.frames[0];
+  EXPECT_EQ(b.type, static_cast<uint8_t>(pt::MsgType::boot));
+  pt::BootInfo info{};
+  ASSERT_TRUE(pt::unpack_boot(b.payload, b.length, &info));
+  EXPECT_EQ(info.protocol_version, pt::kProtocolVersion);
+  EXPECT_EQ(info.firmware_major, pt::kFirmwareMajor);
+  EXPECT_EQ(info.reset_cause, pt::ResetCause::watchdog);
+  EXPECT_EQ(board.out[0], 0);
+  EXPECT_EQ(board.out[1], 0);
+  EXPECT_FALSE(core.armed());
+  EXPECT_EQ(core.fault_bits(), 0);
+}
+
+TEST_F(Device, HelloReportsIdentityAndDefaults) {
+  const pt::Frame r = command(pt::MsgType::hello);
+  ASSERT_EQ(status(r), pt::Status::ok);
+  pt::HelloInfo h{};
+  ASSERT_TRUE(pt::unpack_hello(r.payload + 1, r.length - 1u, &h));
+  EXPECT_EQ(h.protocol_version, pt::kProtocolVersion);
+  EXPECT_EQ(h.firmware_major, 1);
+  EXPECT_EQ(h.firmware_minor, 0);
+  EXPECT_EQ(h.firmware_patch, 0);
+  EXPECT_EQ(h.board_id, 0xC0FFEE01u);
+  for (int k = 0; k < pt::kSensors; ++k) EXPECT_EQ(h.sensor_address[k], 0x5A + k);
+  EXPECT_EQ(h.reset_cause, pt::ResetCause::watchdog);
+  // The documented defaults: 70 degC and 5 degC as (273.15 + T) / 0.02, rounded up.
+  EXPECT_EQ(h.config.output_limit, 255);
+  EXPECT_EQ(h.config.slew_limit, 0);
+  EXPECT_EQ(h.config.t_max_raw, 17158);
+  EXPECT_EQ(h.config.t_min_raw, 13908);
+  EXPECT_EQ(h.config.lease_min_ms, 10);
+  EXPECT_EQ(h.config.lease_max_ms, 10000);
+  EXPECT_EQ(h.config.stale_ms, 500);
+}
+
+TEST_F(Device, ForeignVersionIsRefusedWithTheDevicesVersion) {
+  const pt::Frame r = command(pt::MsgType::hello, {}, 2);
+  EXPECT_EQ(status(r), pt::Status::bad_version);
+  ASSERT_EQ(r.length, 2);
+  EXPECT_EQ(r.payload[1], pt::kProtocolVersion);
+  // Nothing else happened: a foreign ARM does not arm.
+  EXPECT_EQ(status(command(pt::MsgType::arm, {}, 0)), pt::Status::bad_version);
+  EXPECT_FALSE(core.armed());
+}
+
+TEST_F(Device, UnknownTypesAndBadLengths) {
+  EXPECT_EQ(status(raw_command(0x20, {})), pt::Status::unknown_type);
+  EXPECT_EQ(status(raw_command(0x40, {})), pt::Status::unknown_type);  // BOOT is not a command
+  EXPECT_EQ(status(raw_command(0x81, {})), pt::Status::unknown_type);  // nor is a reply
+  for (pt::MsgType t : {pt::MsgType::hello, pt::MsgType::arm, pt::MsgType::disarm, pt::MsgType::sample,
+                        pt::MsgType::clear_fault}) {
+    const pt::Frame r = command(t, {0});
+    EXPECT_EQ(status(r), pt::Status::bad_length) << int(t);
+    EXPECT_EQ(r.length, 1);
+  }
+  EXPECT_EQ(status(command(pt::MsgType::set_out, {1, 0, 1, 0, 100})), pt::Status::bad_length);
+  EXPECT_EQ(status(command(pt::MsgType::set_and_read, {1, 0, 1, 0, 100, 0, 0})), pt::Status::bad_length);
+  EXPECT_EQ(status(command(pt::MsgType::stream, {100})), pt::Status::bad_length);
+  EXPECT_EQ(status(command(pt::MsgType::set_config, Bytes(11, 1))), pt::Status::bad_length);
+  EXPECT_FALSE(core.armed());
+}
+
+TEST_F(Device, OutputsOnlyWhileArmed) {
+  EXPECT_EQ(set_out(100, -50), pt::Status::not_armed);
+  EXPECT_EQ(board.out[0], 0);
+  EXPECT_EQ(set_out(0, 0), pt::Status::ok);  // a zero heartbeat is always accepted
+  arm();
+  EXPECT_TRUE(core.armed());
+  EXPECT_EQ(set_out(100, -50), pt::Status::ok);
+  EXPECT_EQ(board.out[0], 100);
+  EXPECT_EQ(board.out[1], -50);
+  EXPECT_EQ(core.applied(0), 100);
+  ASSERT_EQ(status(command(pt::MsgType::disarm)), pt::Status::ok);
+  EXPECT_EQ(board.out[0], 0);
+  EXPECT_EQ(board.out[1], 0);
+  EXPECT_FALSE(core.armed());
+  // Re-arming does not resurrect the old targets.
+  arm();
+  run(5);
+  EXPECT_EQ(board.out[0], 0);
+}
+
+TEST_F(Device, SetOutRejectsOutOfRangeValuesAndLeases) {
+  arm();
+  EXPECT_EQ(set_out(256, 0), pt::Status::bad_value);
+  EXPECT_EQ(set_out(0, -256), pt::Status::bad_value);
+  EXPECT_EQ(set_out(10, 0, 9), pt::Status::bad_value);      // below lease_min 10
+  EXPECT_EQ(set_out(10, 0, 10001), pt::Status::bad_value);  // above lease_max 10000
+  EXPECT_EQ(board.out[0], 0);
+  EXPECT_EQ(set_out(255, -255, 10), pt::Status::ok);
+  EXPECT_EQ(board.out[0], 255);
+  EXPECT_EQ(board.out[1], -255);
+}
+
+TEST_F(Device, SetAndReadAppliesThenSamples) {
+  arm();
+  const pt::Frame r = command(pt::MsgType::set_and_read, set_out_payload(-30, 40, 500));
+  ASSERT_EQ(status(r), pt::Status::ok);
+  pt::Sample s{};
+  ASSERT_TRUE(pt::unpack_sample(r.payload + 1, r.length - 1u, &s));
+  EXPECT_EQ(s.applied[0], -30);
+  EXPECT_EQ(s.applied[1], 40);
+  EXPECT_EQ(s.state_bits & pt::state_armed, pt::state_armed);
+  // Refused: only the status byte comes back.
+  const pt::Frame bad = command(pt::MsgType::set_and_read, set_out_payload(300, 0, 500));
+  EXPECT_EQ(status(bad), pt::Status::bad_value);
+  EXPECT_EQ(bad.length, 1);
+}
+
+TEST_F(Device, SampleCarriesCachedReadingsTimeAndCounter) {
+  board.object[2] = 15000;
+  board.ambient[3] = 14000;
+  run(20);  // one sweep of the round robin is 4 sensors x 4 ms
+  const pt::Sample a = sample();
+  EXPECT_EQ(a.device_time_ms, 20u);
+  EXPECT_EQ(a.object_raw[0], kRoom);
+  EXPECT_EQ(a.object_raw[2], 15000);
+  EXPECT_EQ(a.ambient_raw[3], 14000);
+  for (int k = 0; k < pt::kSensors; ++k) EXPECT_EQ(a.sensor_flags[k], pt::sensor_ok);
+  EXPECT_EQ(a.fault_bits, 0);
+  EXPECT_EQ(a.state_bits, 0);
+  const pt::Sample b = sample();
+  EXPECT_EQ(b.counter, a.counter + 1);
+}
+
+TEST_F(Device, SensorRoundRobinOneReadPerPeriod) {
+  // Many polls per millisecond: still one read every kSensorPeriodMs, sensors in turn.
+  for (uint32_t t = 0; t < 1000; ++t) {
+    for (int k = 0; k < 7; ++k) core.poll();
+    ++board.now;
+  }
+  ASSERT_EQ(board.reads.size(), 1000u / pt::kSensorPeriodMs);
+  for (size_t k = 0; k < board.reads.size(); ++k) EXPECT_EQ(board.reads[k], k % pt::kSensors);
+}
+
+TEST_F(Device, OutputLimitClampsAndLoweringItCutsAtOnce) {
+  pt::Config c = hello_config();
+  c.output_limit = 100;
+  const pt::Frame r = set_config(c);
+  ASSERT_EQ(status(r), pt::Status::ok);
+  pt::Config applied{};
+  ASSERT_TRUE(pt::unpack_config(r.payload + 1, r.length - 1u, &applied));
+  EXPECT_EQ(applied.output_limit, 100);
+  arm();
+  EXPECT_EQ(set_out(200, -255), pt::Status::ok);
+  EXPECT_EQ(board.out[0], 100);
+  EXPECT_EQ(board.out[1], -100);
+  c.output_limit = 40;
+  c.slew_limit = 1;  // even with a slow slew the lower limit holds immediately
+  ASSERT_EQ(status(set_config(c)), pt::Status::ok);
+  EXPECT_EQ(board.out[0], 40);
+  EXPECT_EQ(board.out[1], -40);
+}
+
+TEST_F(Device, SlewLimitRampsLinearly) {
+  pt::Config c = hello_config();
+  c.slew_limit = 3;  // counts per millisecond
+  ASSERT_EQ(status(set_config(c)), pt::Status::ok);
+  arm();
+  ASSERT_EQ(set_out(200, -90), pt::Status::ok);
+  EXPECT_EQ(board.out[0], 0);
+  for (int t = 1; t <= 80; ++t) {
+    run(1);
+    EXPECT_EQ(board.out[0], t * 3 < 200 ? t * 3 : 200) << t;
+    EXPECT_EQ(board.out[1], -(t * 3 < 90 ? t * 3 : 90)) << t;
+  }
+  // Polled every 5 ms: the same ramp, 15 counts per poll.
+  ASSERT_EQ(set_out(-200, 0), pt::Status::ok);
+  run(20, 5);
+  EXPECT_EQ(board.out[0], 200 - 60);
+  // A cut (disarm) ignores the slew limit.
+  ASSERT_EQ(status(command(pt::MsgType::disarm)), pt::Status::ok);
+  EXPECT_EQ(board.out[0], 0);
+}
+
+TEST_F(Device, LeaseExpiryZeroesOutputsAndFlagsIt) {
+  arm();
+  ASSERT_EQ(set_out(120, 60, 100), pt::Status::ok);
+  run(99);
+  EXPECT_EQ(board.out[0], 120);
+  EXPECT_FALSE(core.lease_expired());
+  run(1);
+  EXPECT_EQ(board.out[0], 0);
+  EXPECT_EQ(board.out[1], 0);
+  EXPECT_TRUE(core.lease_expired());
+  EXPECT_TRUE(core.armed());  // expiry is not a fault
+  EXPECT_EQ(sample().state_bits & pt::state_lease_expired, pt::state_lease_expired);
+  // A heartbeat renews: SET_OUT every 50 ms with a 100 ms lease never expires.
+  ASSERT_EQ(set_out(120, 60, 100), pt::Status::ok);
+  EXPECT_FALSE(core.lease_expired());
+  for (int k = 0; k < 20; ++k) {
+    run(50);
+    ASSERT_EQ(set_out(120, 60, 100), pt::Status::ok);
+    EXPECT_EQ(board.out[0], 120);
+  }
+  EXPECT_EQ(sample().state_bits & pt::state_lease_expired, 0);
+}
+
+TEST_F(Device, SetConfigValidatesAndKeepsTheOldConfigOnError) {
+  const pt::Config good = hello_config();
+  pt::Config c = good;
+  c.t_min_raw = c.t_max_raw;
+  EXPECT_EQ(status(set_config(c)), pt::Status::bad_value);
+  c = good;
+  c.lease_min_ms = 4;
+  EXPECT_EQ(status(set_config(c)), pt::Status::bad_value);
+  c = good;
+  c.lease_min_ms = 600;
+  c.lease_max_ms = 500;
+  EXPECT_EQ(status(set_config(c)), pt::Status::bad_value);
+  c = good;
+  c.stale_ms = 49;
+  EXPECT_EQ(status(set_config(c)), pt::Status::bad_value);
+  const pt::Config now = hello_config();
+  EXPECT_EQ(now.lease_min_ms, good.lease_min_ms);
+  EXPECT_EQ(now.stale_ms, good.stale_ms);
+  c = good;
+  c.lease_min_ms = 200;
+  c.lease_max_ms = 300;
+  ASSERT_EQ(status(set_config(c)), pt::Status::ok);
+  arm();
+  EXPECT_EQ(set_out(1, 1, 100), pt::Status::bad_value);
+  EXPECT_EQ(set_out(1, 1, 250), pt::Status::ok);
+}
+
+TEST_F(Device, OverTemperatureLatchesCutsAndReports) {
+  run(20);
+  arm();
+  ASSERT_EQ(set_out(200, 200), pt::Status::ok);
+  board.object[2] = 17159;  // just above the 17158 default
+  board.now += 1;
+  const uint32_t start = board.now;
+  // Within one sweep (16 ms) the reading arrives and trips the interlock.
+  for (int t = 0; t < 16 && core.fault_bits() == 0; ++t) run(1);
+  EXPECT_EQ(core.fault_bits(), pt::fault_over_temperature);
+  EXPECT_EQ(board.out[0], 0);
+  EXPECT_EQ(board.out[1], 0);
+  EXPECT_FALSE(core.armed());
+  const auto faults = unsolicited(pt::MsgType::fault);
+  ASSERT_EQ(faults.size(), 1u);
+  pt::FaultInfo info{};
+  ASSERT_TRUE(pt::unpack_fault(faults[0].payload, faults[0].length, &info));
+  EXPECT_EQ(info.fault_bits, pt::fault_over_temperature);
+  EXPECT_EQ(info.sensor, 2);
+  EXPECT_EQ(info.raw_value, 17159);
+  EXPECT_GE(info.device_time_ms, start);
+  EXPECT_LE(info.device_time_ms, start + 16);
+  // While latched: no outputs, no arming; the replies carry the fault bits.
+  const pt::Frame r = command(pt::MsgType::set_out, set_out_payload(10, 0, 100));
+  EXPECT_EQ(status(r), pt::Status::faulted);
+  ASSERT_EQ(r.length, 3);
+  EXPECT_EQ(r.payload[1] | (r.payload[2] << 8), pt::fault_over_temperature);
+  EXPECT_EQ(status(command(pt::MsgType::arm)), pt::Status::faulted);
+  EXPECT_EQ(sample().fault_bits, pt::fault_over_temperature);
+  // The plate cools, but CLEAR_FAULT only works once the reading shows it.
+  board.object[2] = kRoom;
+  EXPECT_EQ(status(command(pt::MsgType::clear_fault)), pt::Status::faulted);
+  run(20);
+  EXPECT_EQ(core.fault_bits(), pt::fault_over_temperature);  // still latched
+  EXPECT_EQ(status(command(pt::MsgType::clear_fault)), pt::Status::ok);
+  EXPECT_EQ(core.fault_bits(), 0);
+  EXPECT_FALSE(core.armed());  // the host arms again explicitly
+  arm();
+  EXPECT_EQ(set_out(10, 0), pt::Status::ok);
+  EXPECT_EQ(board.out[0], 10);
+}
+
+TEST_F(Device, UnderTemperatureTrips) {
+  board.object[1] = 13907;
+  run(20);
+  EXPECT_EQ(core.fault_bits(), pt::fault_under_temperature);
+  pt::FaultInfo info{};
+  const auto faults = unsolicited(pt::MsgType::fault);
+  ASSERT_EQ(faults.size(), 1u);
+  ASSERT_TRUE(pt::unpack_fault(faults[0].payload, faults[0].length, &info));
+  EXPECT_EQ(info.sensor, 1);
+  // At exactly T_min nothing trips ("below T_min").
+  board.object[1] = 13908;
+  run(20);
+  EXPECT_EQ(status(command(pt::MsgType::clear_fault)), pt::Status::ok);
+  run(100);
+  EXPECT_EQ(core.fault_bits(), 0);
+}
+
+TEST_F(Device, SensorErrorTripsAfterConsecutiveFailures) {
+  run(20);
+  arm();
+  ASSERT_EQ(set_out(50, 0), pt::Status::ok);
+  // Two failed reads of sensor 3 in a row, then a good one: flagged, no fault.
+  board.fail[3] = true;
+  const size_t reads_before = board.reads.size();
+  while (std::count(board.reads.begin() + static_cast<long>(reads_before), board.reads.end(), 3) < 2) run(1);
+  EXPECT_EQ(core.fault_bits(), 0);
+  EXPECT_EQ(sample().sensor_flags[3], pt::sensor_read_error);
+  board.fail[3] = false;
+  run(16);
+  EXPECT_EQ(core.fault_bits(), 0);
+  EXPECT_EQ(sample().sensor_flags[3], pt::sensor_ok);
+  // Three in a row trip it.
+  board.fail[3] = true;
+  run(3 * 16);
+  EXPECT_EQ(core.fault_bits(), pt::fault_sensor_error);
+  EXPECT_EQ(board.out[0], 0);
+  EXPECT_EQ(status(command(pt::MsgType::clear_fault)), pt::Status::faulted);
+  board.fail[3] = false;
+  run(16);
+  EXPECT_EQ(status(command(pt::MsgType::clear_fault)), pt::Status::ok);
+}
+
+TEST_F(Device, StaleSensorTrips) {
+  pt::Config c = hello_config();
+  c.stale_ms = 100;
+  ASSERT_EQ(status(set_config(c)), pt::Status::ok);
+  run(20);
+  // The main loop stalls (no poll) for longer than stale_ms: the next poll finds every
+  // sensor but the one it reads stale.
+  board.now += 150;
+  core.poll();
+  EXPECT_EQ(core.fault_bits(), pt::fault_sensor_stale);
+  const pt::Sample s = sample();
+  int stale = 0;
+  for (int k = 0; k < pt::kSensors; ++k) stale += (s.sensor_flags[k] & pt::sensor_stale) ? 1 : 0;
+  EXPECT_EQ(stale, pt::kSensors - 1);
+  EXPECT_EQ(status(command(pt::MsgType::clear_fault)), pt::Status::faulted);
+  run(16);
+  EXPECT_EQ(status(command(pt::MsgType::clear_fault)), pt::Status::ok);
+}
+
+TEST_F(Device, NoSensorEverAnsweringTripsErrorThenStale) {
+  for (bool& f : board.fail) f = true;
+  run(48);
+  EXPECT_EQ(core.fault_bits(), pt::fault_sensor_error);
+  run(500);
+  EXPECT_EQ(core.fault_bits(), pt::fault_sensor_error | pt::fault_sensor_stale);
+  EXPECT_EQ(unsolicited(pt::MsgType::fault).size(), 2u);  // one report per newly latched bit set
+  const pt::Sample s = sample();
+  for (int k = 0; k < pt::kSensors; ++k) EXPECT_EQ(s.sensor_flags[k], pt::sensor_read_error | pt::sensor_stale);
+}
+
+TEST_F(Device, StreamsAtTheDevicePeriod) {
+  EXPECT_EQ(status(command(pt::MsgType::stream, {5, 0})), pt::Status::bad_value);  // below 10 ms
+  EXPECT_EQ(status(command(pt::MsgType::stream, {0x61, 0xEA})), pt::Status::bad_value);  // 60001 ms
+  const uint32_t t0 = board.now;
+  ASSERT_EQ(status(command(pt::MsgType::stream, {50, 0})), pt::Status::ok);
+  run(1000, 1);
+  auto samples = unsolicited(pt::MsgType::stream_sample);
+  ASSERT_EQ(samples.size(), 20u);
+  for (size_t k = 0; k < samples.size(); ++k) {
+    pt::Sample s{};
+    ASSERT_TRUE(pt::unpack_sample(samples[k].payload, samples[k].length, &s));
+    EXPECT_EQ(s.device_time_ms, t0 + 50 * (k + 1));
+    EXPECT_EQ(s.state_bits & pt::state_streaming, pt::state_streaming);
+    if (k > 0) {
+      EXPECT_EQ(samples[k].seq, static_cast<uint8_t>(samples[k - 1].seq + 1));
+    }
+  }
+  // Polled coarsely (every 7 ms), the schedule does not drift: 50 ms apart on average.
+  run(7 * 143, 7);  // 1001 ms
+  samples = unsolicited(pt::MsgType::stream_sample);
+  EXPECT_EQ(samples.size(), 40u);
+  ASSERT_EQ(status(command(pt::MsgType::stream, {0, 0})), pt::Status::ok);
+  run(500);
+  EXPECT_EQ(unsolicited(pt::MsgType::stream_sample).size(), 40u);
+}
+
+TEST_F(Device, MillisWrapAroundIsHarmless) {
+  board.now = 0xFFFFFF00u;  // 256 ms before the wrap
+  core.begin();
+  run(100);
+  arm();
+  ASSERT_EQ(set_out(80, 0, 300), pt::Status::ok);  // deadline is past the wrap
+  ASSERT_EQ(status(command(pt::MsgType::stream, {100, 0})), pt::Status::ok);
+  run(299);
+  EXPECT_EQ(board.out[0], 80);
+  EXPECT_EQ(core.fault_bits(), 0);  // no false staleness across the wrap
+  run(1);
+  EXPECT_EQ(board.out[0], 0);
+  EXPECT_TRUE(core.lease_expired());
+  const auto samples = unsolicited(pt::MsgType::stream_sample);
+  EXPECT_EQ(samples.size(), 3u);
+  run(1000);
+  EXPECT_EQ(core.fault_bits(), 0);
+  EXPECT_EQ(unsolicited(pt::MsgType::stream_sample).size(), 13u);
+}
+
+TEST_F(Device, BeginReturnsToTheSafeState) {
+  pt::Config c = hello_config();
+  c.output_limit = 10;
+  ASSERT_EQ(status(set_config(c)), pt::Status::ok);
+  arm();
+  ASSERT_EQ(set_out(10, 10), pt::Status::ok);
+  ASSERT_EQ(status(command(pt::MsgType::stream, {20, 0})), pt::Status::ok);
+  board.cause = pt::ResetCause::external;
+  core.begin();
+  EXPECT_FALSE(core.armed());
+  EXPECT_EQ(board.out[0], 0);
+  EXPECT_EQ(core.config().output_limit, 255);
+  EXPECT_EQ(core.stream_period_ms(), 0);
+  EXPECT_EQ(board.frames.back().type, static_cast<uint8_t>(pt::MsgType::boot));
+}
+
+TEST_F(Device, GarbageIsCountedAndDoesNotDisturb) {
+  const Bytes junk = {0x11, 0x22, 0x00, 0x05, 0x01, 0x02, 0x00, 0x00, 0xFF, 0x00};
+  for (uint8_t b : junk) core.on_byte(b);
+  EXPECT_EQ(core.decode_errors(), 3u);
+  EXPECT_EQ(board.frames.size(), 1u);  // only BOOT; no reply to garbage
+  EXPECT_EQ(status(command(pt::MsgType::hello)), pt::Status::ok);
+  EXPECT_EQ(core.frames_received(), 1u);
+}

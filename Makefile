@@ -12,7 +12,7 @@ EXAMPLE_BUILD := build/example
 SOURCES := $(shell find cpp bindings python cmake examples -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.py' -o -name '*.txt' -o -name '*.in' -o -name '*.cmake' \) 2>/dev/null) CMakeLists.txt pyproject.toml
 CPP_TEST_SOURCES := $(wildcard tests/cpp/*.cpp tests/cpp/CMakeLists.txt)
 
-.PHONY: all setup demo test test-cpp test-py bench clean
+.PHONY: all setup demo test test-cpp test-py firmware bench clean
 all: setup
 
 $(VENV)/.system-deps: scripts/install-system-deps.sh
@@ -47,11 +47,20 @@ test-cpp: $(CPP_BUILD)/.built
 	$(VENV)/bin/ctest --test-dir $(CPP_BUILD) --output-on-failure -j $(JOBS)
 	$(EXAMPLE_BUILD)/fracpp_consumer
 
+# The Peltier board's firmware for the ATmega328P (gcc-avr), with its flash and RAM checks.
+FIRMWARE_SOURCES := $(wildcard firmware/*.cpp firmware/*.hpp) cpp/src/peltier/protocol.cpp cpp/src/peltier/device_core.cpp \
+  cpp/include/fracpp/peltier/protocol.hpp cpp/include/fracpp/peltier/device_core.hpp
+build/firmware/.built: $(VENV)/.system-deps scripts/build-firmware.sh $(FIRMWARE_SOURCES)
+	bash scripts/build-firmware.sh
+	touch $@
+
+firmware: build/firmware/.built
+
 # pytest exits 5 when it collected no test: that is a failure here, like any non-zero code.
 test-py: setup
 	$(VPY) -m pytest -q -p no:cacheprovider
 
-test: test-cpp test-py
+test: firmware test-cpp test-py
 
 demo: setup
 	$(VPY) -m fracpp demo --out out

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fracpp/peltier/protocol.hpp"
+#include "../../firmware/smbus_pec.hpp"
 
 namespace pt = fracpp::peltier;
 using Bytes = std::vector<uint8_t>;
@@ -366,4 +367,20 @@ TEST(PeltierPayload, ConfigHelloBootFaultLayouts) {
   ASSERT_TRUE(pt::unpack_fault(b, 9, &f2));
   EXPECT_EQ(f2.device_time_ms, 0x11223344u);
   EXPECT_FALSE(pt::unpack_fault(b, 10, &f2));
+}
+
+TEST(PeltierSmbusPec, MatchesPublishedValues) {
+  // CRC catalogue, CRC-8/SMBUS: check=0xf4.
+  const uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  EXPECT_EQ(fw::smbus_pec(check, sizeof(check)), 0xF4);
+  // MLX90614 datasheet, SMBus examples: read word SA 0x5A, command 0x07, data 0x3AD2, PEC 0x30;
+  // write word SA 0x5A, command 0x22, data 0xC807, PEC 0x48.
+  const uint8_t write[] = {0xB4, 0x22, 0x07, 0xC8};
+  EXPECT_EQ(fw::smbus_pec(write, sizeof(write)), 0x48);
+  EXPECT_TRUE(fw::mlx_word_valid(0x5A, fw::kMlxRamObject, 0xD2, 0x3A, 0x30));
+  EXPECT_FALSE(fw::mlx_word_valid(0x5A, fw::kMlxRamObject, 0xD2, 0x3A, 0x31));
+  EXPECT_FALSE(fw::mlx_word_valid(0x5B, fw::kMlxRamObject, 0xD2, 0x3A, 0x30));  // another sensor's address
+  // Bit 15 is the sensor's error flag: a valid PEC over it still is no reading.
+  const uint8_t flagged[] = {0xB4, 0x07, 0xB5, 0xD2, 0xBA};
+  EXPECT_FALSE(fw::mlx_word_valid(0x5A, fw::kMlxRamObject, 0xD2, 0xBA, fw::smbus_pec(flagged, 5)));
 }

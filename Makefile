@@ -48,7 +48,7 @@ test-cpp: $(CPP_BUILD)/.built
 	$(EXAMPLE_BUILD)/fracpp_consumer
 
 # The Peltier board's firmware for the ATmega328P (gcc-avr), with its flash and RAM checks.
-FIRMWARE_SOURCES := $(wildcard firmware/*.cpp firmware/*.hpp) cpp/src/peltier/protocol.cpp cpp/src/peltier/device_core.cpp \
+FIRMWARE_SOURCES := $(wildcard firmware/*.cpp firmware/*.hpp firmware/selftest/*.cpp) cpp/src/peltier/protocol.cpp cpp/src/peltier/device_core.cpp \
   cpp/include/fracpp/peltier/protocol.hpp cpp/include/fracpp/peltier/device_core.hpp
 build/firmware/.built: $(VENV)/.system-deps scripts/build-firmware.sh $(FIRMWARE_SOURCES)
 	bash scripts/build-firmware.sh

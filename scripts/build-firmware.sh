@@ -16,16 +16,15 @@ done
 flash_total=32768
 flash_bootloader=512        # optiboot on the Uno
 ram_total=2048
-stack_reserve=512           # kept free for the stack
+stack_reserve=512           # kept free for the stack (the self-test measures the core's use)
 
 # avr-g++ 5.4 defaults to gnu++98; gnu++11 is what the portable core is written for.
-avr-g++ -mmcu=atmega328p -DF_CPU=16000000UL -Os -std=gnu++11 \
-  -Wall -Wextra -Werror -fno-exceptions -fno-rtti -fno-threadsafe-statics \
-  -ffunction-sections -fdata-sections -Wl,--gc-sections \
-  -Icpp/include -Ifirmware \
-  firmware/main.cpp firmware/board.cpp firmware/uart.cpp firmware/smbus.cpp \
-  cpp/src/peltier/protocol.cpp cpp/src/peltier/device_core.cpp \
-  -o "$out/peltier.elf"
+avr_flags=(-mmcu=atmega328p -DF_CPU=16000000UL -Os -std=gnu++11
+  -Wall -Wextra -Werror -fno-exceptions -fno-rtti -fno-threadsafe-statics
+  -ffunction-sections -fdata-sections -Wl,--gc-sections -Icpp/include -Ifirmware)
+core=(cpp/src/peltier/protocol.cpp cpp/src/peltier/device_core.cpp)
+avr-g++ "${avr_flags[@]}" firmware/main.cpp firmware/board.cpp firmware/uart.cpp firmware/smbus.cpp \
+  "${core[@]}" -o "$out/peltier.elf"
 avr-objcopy -O ihex -R .eeprom "$out/peltier.elf" "$out/peltier.hex"
 
 avr-size "$out/peltier.elf"
@@ -42,5 +41,17 @@ if [ "$flash" -gt "$flash_limit" ]; then
 fi
 if [ "$ram" -gt "$ram_limit" ]; then
   echo "build-firmware: static RAM ${ram} B exceeds ${ram_limit} B (leaves less than ${stack_reserve} B of stack)" >&2
+  exit 1
+fi
+
+# The same core run on the simulated ATmega328P (simavr): codec check values and device rules
+# with the AVR's 16-bit int, plus the stack high-water mark of the core's deepest paths.
+command -v simavr >/dev/null || { echo "build-firmware: simavr not found (apt-get install simavr)" >&2; exit 1; }
+avr-g++ "${avr_flags[@]}" firmware/selftest/selftest.cpp "${core[@]}" -o "$out/selftest.elf"
+timeout 120 simavr -m atmega328p -f 16000000 "$out/selftest.elf" > "$out/selftest.log" 2>&1 || true
+# simavr colours the UART lines and shows the newline as '.': keep the text only.
+sed -e 's/\x1b\[[0-9;]*m//g' "$out/selftest.log" | grep -a '^selftest:' | sed -e 's/\.$//'
+if ! grep -aq 'selftest: PASS' "$out/selftest.log"; then
+  echo "build-firmware: the firmware self-test did not pass in simavr (see $out/selftest.log)" >&2
   exit 1
 fi

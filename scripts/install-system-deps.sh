@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(build-essential pkg-config libeigen3-dev libsundials-dev libnlopt-cxx-dev libgtest-dev
           libbenchmark-dev
-          gcc-avr avr-libc binutils-avr)   # the ATmega328P firmware (scripts/build-firmware.sh)
+          gcc-avr avr-libc binutils-avr simavr)   # the ATmega328P firmware and its simulated self-test
 # Python itself: a machine whose python3 already has venv, ensurepip and headers needs no more.
 if ! command -v python3 >/dev/null 2>&1 ||
    ! python3 -c 'import venv, ensurepip, sysconfig, os, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' 2>/dev/null; then

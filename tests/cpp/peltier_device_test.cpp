@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <random>
 #include <vector>
 
 #include "fracpp/peltier/device_core.hpp"
@@ -540,4 +541,101 @@ TEST_F(Device, GarbageIsCountedAndDoesNotDisturb) {
   EXPECT_EQ(board.frames.size(), 1u);  // only BOOT; no reply to garbage
   EXPECT_EQ(status(command(pt::MsgType::hello)), pt::Status::ok);
   EXPECT_EQ(core.frames_received(), 1u);
+}
+
+// Random command sequences (valid and invalid payloads), clock steps, sensor excursions and
+// failures; after every step the safety rules of docs/protocol.md must hold, checked against a
+// model kept here from the replies alone.
+TEST_F(Device, RandomSequencesKeepTheSafetyRules) {
+  std::mt19937 rng(17);
+  bool lease_live = false;
+  uint32_t lease_deadline = 0;
+  int16_t prev[2] = {0, 0};
+  uint32_t prev_time = board.now;
+  uint8_t slew = 0;
+  uint8_t limit = 255;
+  int driving = 0, expiries = 0;  // coverage: the sequences do reach the interesting states
+  for (int step = 0; step < 60000; ++step) {
+    const unsigned what = rng() % 100;
+    bool cut = false;  // an event that may zero the outputs regardless of the slew limit
+    if (what < 35) {
+      board.now += rng() % 40;
+      core.poll();
+      cut = true;  // lease expiry or an interlock may happen here
+    } else if (what < 38) {
+      const int k = static_cast<int>(rng() % pt::kSensors);
+      board.object[k] = static_cast<uint16_t>(kRoom + static_cast<int>(rng() % 2001) - 1000);
+      if (rng() % 20 == 0) board.object[k] = 17200;  // over T_max
+    } else if (what < 40) {
+      const int k = static_cast<int>(rng() % pt::kSensors);
+      board.fail[k] = rng() % 4 == 0;
+    } else {
+      const pt::MsgType types[] = {pt::MsgType::hello,  pt::MsgType::arm,        pt::MsgType::disarm,
+                                   pt::MsgType::set_out, pt::MsgType::set_and_read, pt::MsgType::sample,
+                                   pt::MsgType::stream, pt::MsgType::set_config, pt::MsgType::clear_fault};
+      const pt::MsgType t = types[rng() % 9];
+      Bytes payload;
+      if (t == pt::MsgType::set_out || t == pt::MsgType::set_and_read) {
+        payload = set_out_payload(static_cast<int16_t>(static_cast<int>(rng() % 601) - 300),
+                                  static_cast<int16_t>(static_cast<int>(rng() % 601) - 300),
+                                  static_cast<uint16_t>(rng() % 400));
+        if (rng() % 30 == 0) payload.pop_back();
+      } else if (t == pt::MsgType::stream) {
+        payload = {static_cast<uint8_t>(rng() % 120), 0};
+      } else if (t == pt::MsgType::set_config) {
+        pt::Config c = pt::default_config();
+        c.output_limit = static_cast<uint8_t>(rng());
+        c.slew_limit = static_cast<uint8_t>(rng() % 4 == 0 ? rng() % 10 : 0);
+        c.lease_min_ms = static_cast<uint16_t>(rng() % 60);
+        c.lease_max_ms = static_cast<uint16_t>(c.lease_min_ms + rng() % 400);
+        uint8_t b[12];
+        pt::pack_config(c, b, sizeof(b));
+        payload.assign(b, b + 12);
+      } else if (rng() % 40 == 0) {
+        payload = {1};
+      }
+      const pt::Frame r = command(t, payload);
+      const pt::Status st = status(r);
+      if (st == pt::Status::ok && (t == pt::MsgType::set_out || t == pt::MsgType::set_and_read)) {
+        pt::SetOut v{};
+        ASSERT_TRUE(pt::unpack_set_out(payload.data(), payload.size(), &v));
+        lease_live = true;
+        lease_deadline = board.now + v.lease_ms;
+        // A non-zero request is accepted only while armed and unfaulted.
+        if (v.u1 != 0 || v.u2 != 0) {
+          EXPECT_TRUE(core.armed());
+          EXPECT_EQ(core.fault_bits(), 0);
+        }
+      }
+      if (t == pt::MsgType::set_config && st == pt::Status::ok) cut = true;  // a lower limit holds at once
+      if (t == pt::MsgType::disarm) cut = true;
+    }
+    slew = core.config().slew_limit;
+    limit = core.config().output_limit;
+    for (int k = 0; k < pt::kOutputs; ++k) {
+      const int16_t u = core.applied(k);
+      ASSERT_EQ(board.out[k], u);
+      if (!core.armed() || core.fault_bits() != 0) {
+        ASSERT_EQ(u, 0) << "step " << step;
+      }
+      ASSERT_LE(u < 0 ? -u : u, limit);
+      if (lease_live && static_cast<uint32_t>(board.now - lease_deadline) < 0x80000000u) {
+        ASSERT_EQ(u, 0) << "output after the lease ran out, step " << step;
+      }
+      if (slew != 0 && !cut && u != 0) {
+        const int32_t dt = static_cast<int32_t>(board.now - prev_time);
+        const int32_t change = u - prev[k];
+        ASSERT_LE(change < 0 ? -change : change, slew * dt) << "step " << step;
+      }
+    }
+    driving += (core.applied(0) != 0 || core.applied(1) != 0) ? 1 : 0;
+    expiries += (core.lease_expired() && lease_live) ? 1 : 0;
+    prev[0] = core.applied(0);
+    prev[1] = core.applied(1);
+    prev_time = board.now;
+  }
+  EXPECT_GT(driving, 2000);
+  EXPECT_GT(expiries, 2000);
+  EXPECT_GT(unsolicited(pt::MsgType::fault).size(), 20u);
+  EXPECT_GT(unsolicited(pt::MsgType::stream_sample).size(), 100u);
 }

@@ -9,7 +9,9 @@
 //    every such corruption, bit flips included, is rejected.
 //  - CRC-16/CCITT (0x1021 = (x + 1) * primitive) has Hamming distance 4 below 32751 bits
 //    (Koopman & Chakravarty 2004): every 1-, 2- and 3-bit error and every burst of at most 16
-//    bits in the decoded frame is rejected.
+//    bits within header + payload is rejected. Checked exhaustively over syndromes for every
+//    frame length, together with the bursts that reach into the CRC field (sent LSB first, the
+//    frame is not a codeword of the cyclic code, so those are not covered by the theorem).
 // What is not provable: a corrupted COBS code byte, a byte turned into the delimiter, a
 // dropped or inserted byte moves bytes around and changes the length; the CRC then catches all
 // but about 2^-16 of them. Those cases are counted: each accepted one must be, byte for byte,
@@ -276,9 +278,10 @@ TEST(PeltierFuzz, CrcCatchesEveryShortErrorInTheDecodedFrame) {
       flip(r, c);
       check(r);
     }
-    // Bursts of 3..16 bits (first and last bit set, the inside sampled), MSB-first bit order.
+    // Bursts of 3..16 bits within header + payload (first and last bit set, the inside
+    // sampled), MSB-first bit order; those reaching into the CRC are counted exhaustively below.
     for (size_t len = 3; len <= 16; ++len) {
-      for (size_t start = 0; start + len <= bits; ++start) {
+      for (size_t start = 0; start + len <= bits - 8 * pt::kCrcSize; ++start) {
         for (int k = 0; k < 4; ++k) {
           Bytes r = raw;
           flip(r, start);
@@ -293,4 +296,112 @@ TEST(PeltierFuzz, CrcCatchesEveryShortErrorInTheDecodedFrame) {
   }
   EXPECT_GT(patterns, 500000u);
   EXPECT_EQ(h.accepted, 0u);
+}
+
+namespace {
+
+// The decoder accepts a corrupted frame iff crc(data ^ e_data) == crc_received ^ e_crc. The CRC is
+// affine, crc(a ^ e) = crc(a) ^ crc(e) ^ crc(0), so that happens iff the syndrome
+// S(e) = crc(e_data) ^ crc(0) ^ e_crc is zero, whatever the data. S is linear in the error bits:
+// one syndrome per bit position of the longest frame (64 bytes; a shorter frame's bits are the
+// last ones of it, as the syndrome depends only on the distance from the end) settles every
+// error pattern of every frame length exactly.
+std::vector<uint16_t> bit_syndromes() {
+  const size_t n = pt::kMaxFrame;
+  std::vector<uint16_t> syn(n * 8);
+  Bytes zero(n - 2, 0);
+  const uint16_t crc0 = ref_crc(zero.data(), zero.size());
+  for (size_t b = 0; b < n * 8; ++b) {
+    const size_t byte = b / 8;
+    const uint8_t mask = static_cast<uint8_t>(0x80u >> (b % 8));  // MSB-first, the CRC's order
+    if (byte < n - 2) {
+      Bytes e = zero;
+      e[byte] = mask;
+      syn[b] = static_cast<uint16_t>(ref_crc(e.data(), e.size()) ^ crc0);
+    } else {
+      syn[b] = static_cast<uint16_t>(byte == n - 2 ? mask : mask << 8);  // CRC sent LSB first
+    }
+  }
+  return syn;
+}
+
+// Bursts of exactly `len` bits (first and last bit in error), every start and every interior,
+// enumerated in Gray-code order; position maps a burst bit index to a syndrome index. Counts the
+// undetected ones, and separately those lying wholly in header + payload (syndrome indices
+// below `data_bits`), which the burst theorem rules out.
+struct BurstCount {
+  uint64_t total = 0, missed = 0, missed_in_data = 0;
+};
+template <class Position>
+void count_bursts(const std::vector<uint16_t>& syn, size_t len, size_t data_bits, Position position, BurstCount* c) {
+  const size_t bits = syn.size();
+  for (size_t s = 0; s + len <= bits; ++s) {
+    bool in_data = true;
+    for (size_t j = 0; j < len; ++j) in_data = in_data && position(s + j) < data_bits;
+    uint16_t acc = syn[position(s)];
+    if (len > 1) acc = static_cast<uint16_t>(acc ^ syn[position(s + len - 1)]);
+    const size_t inner = len > 2 ? len - 2 : 0;
+    const uint32_t count = 1u << inner;
+    for (uint32_t g = 0;; ++g) {
+      ++c->total;
+      if (acc == 0) {
+        ++c->missed;
+        if (in_data) ++c->missed_in_data;
+      }
+      if (g + 1 == count) break;
+      const int flip = __builtin_ctz(g + 1);  // Gray code: one interior bit changes per step
+      acc = static_cast<uint16_t>(acc ^ syn[position(s + 1 + static_cast<size_t>(flip))]);
+    }
+  }
+}
+
+}  // namespace
+
+TEST(PeltierFuzz, ExhaustiveCrcGuaranteesForEveryFrameLength) {
+  const std::vector<uint16_t> syn = bit_syndromes();
+  const size_t bits = syn.size();
+  // Every 1-bit error: no zero syndrome. Every 2-bit error: all syndromes distinct.
+  std::vector<int> where(65536, -1);
+  for (size_t b = 0; b < bits; ++b) {
+    ASSERT_NE(syn[b], 0) << "bit " << b;
+    ASSERT_EQ(where[syn[b]], -1) << "bits " << where[syn[b]] << " and " << b;
+    where[syn[b]] = static_cast<int>(b);
+  }
+  // Every 3-bit error: no pair's syndrome equals a third bit's.
+  for (size_t a = 0; a < bits; ++a)
+    for (size_t b = a + 1; b < bits; ++b) ASSERT_EQ(where[syn[a] ^ syn[b]], -1) << a << ", " << b;
+  // Every burst of up to 16 bits, in the CRC's bit order (MSB first within each byte) and in the
+  // line's (the UART sends each byte LSB first).
+  const size_t data_bits = (pt::kMaxFrame - pt::kCrcSize) * 8;
+  auto crc_order = [](size_t i) { return i; };
+  auto line_order = [](size_t w) { return (w / 8) * 8 + (7 - w % 8); };
+  BurstCount crc_all, line_all;
+  for (size_t len = 1; len <= 16; ++len) {
+    BurstCount a, b;
+    count_bursts(syn, len, data_bits, crc_order, &a);
+    count_bursts(syn, len, data_bits, line_order, &b);
+    // Peterson & Brown: none within header + payload, in CRC order.
+    EXPECT_EQ(a.missed_in_data, 0u) << "length " << len;
+    // Exhaustively: nothing up to 12 bits escapes anywhere, in either order.
+    if (len <= 12) {
+      EXPECT_EQ(a.missed, 0u) << "length " << len;
+      EXPECT_EQ(b.missed, 0u) << "line burst of " << len << " bits";
+    }
+    crc_all.total += a.total;
+    crc_all.missed += a.missed;
+    line_all.total += b.total;
+    line_all.missed += b.missed;
+    line_all.missed_in_data += b.missed_in_data;
+  }
+  EXPECT_GT(crc_all.total, 16000000u);
+  // The CRC goes LSB first (little-endian like everything else): a burst of 13..16 bits that
+  // reaches into it can escape, a handful among millions. The alternative, MSB first, makes the
+  // frame a codeword, but then a decoded zero appended after it (one inserted 0x01 before the
+  // delimiter) yields another valid frame every time: a far worse trade.
+  EXPECT_LE(crc_all.missed, 16u);
+  EXPECT_LE(line_all.missed, 16u);
+  RecordProperty("crc_order_bursts_undetected", static_cast<int>(crc_all.missed));
+  RecordProperty("line_bursts_undetected", static_cast<int>(line_all.missed));
+  RecordProperty("line_bursts_undetected_in_data", static_cast<int>(line_all.missed_in_data));
+  RecordProperty("bursts_per_order", static_cast<int>(crc_all.total));
 }

@@ -67,9 +67,14 @@ void Board::write_outputs(int16_t u1, int16_t u2) {
   if (u1 < -lim) u1 = -lim;
   if (u2 > lim) u2 = lim;
   if (u2 < -lim) u2 = -lim;
-  // Duty to 0 before the direction pins change, so the bridge never sees a reversed full duty.
-  OCR1A = 0;
-  OCR2B = 0;
+  // Duty to 0 before a direction pin changes, so the bridge never sees a reversed full duty;
+  // an unchanged direction keeps the PWM running without a gap.
+  const int8_t d1 = u1 > 0 ? 1 : (u1 < 0 ? -1 : 0);
+  const int8_t d2 = u2 > 0 ? 1 : (u2 < 0 ? -1 : 0);
+  if (d1 != direction_[0]) OCR1A = 0;
+  if (d2 != direction_[1]) OCR2B = 0;
+  direction_[0] = d1;
+  direction_[1] = d2;
   if (u1 > 0) {
     PORTB &= static_cast<uint8_t>(~_BV(PB0));
     PORTD |= _BV(PD7);

@@ -13,7 +13,7 @@ namespace {
 constexpr uint8_t kStart = 0x08, kRepeatedStart = 0x10, kAddressWriteAck = 0x18, kDataWriteAck = 0x28,
                   kAddressReadAck = 0x40, kDataReadAck = 0x50, kDataReadNack = 0x58;
 
-// About 2 ms at 16 MHz (a poll of TWCR is a few cycles): a byte at 100 kHz takes 90 us, the
+// 2 to 4 ms at 16 MHz (one poll of TWCR is 4 to 8 cycles): a byte at 100 kHz takes 90 us, the
 // MLX90614 may stretch the clock, and anything longer is a hung bus.
 constexpr uint16_t kSpin = 8000;
 

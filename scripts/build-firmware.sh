@@ -16,7 +16,7 @@ done
 flash_total=32768
 flash_bootloader=512        # optiboot on the Uno
 ram_total=2048
-stack_reserve=512           # kept free for the stack (the self-test measures the core's use)
+stack_reserve=768           # kept free for the stack: the self-test measures about 615 B
 
 # avr-g++ 5.4 defaults to gnu++98; gnu++11 is what the portable core is written for.
 avr_flags=(-mmcu=atmega328p -DF_CPU=16000000UL -Os -std=gnu++11

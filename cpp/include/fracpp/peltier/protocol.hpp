@@ -135,7 +135,9 @@ struct Frame {
 uint16_t crc16_ccitt_false(const uint8_t* data, size_t n);
 
 // COBS (Cheshire & Baker 1999). Return bytes written, or 0 when the output does not fit or the
-// input is malformed. Encoding does not append the 0x00 delimiter.
+// input is malformed. Encoding does not append the 0x00 delimiter. Decoding is strict: it accepts
+// exactly what cobs_encode produces (so every message has one encoding); the encoding of the
+// empty message, 01, also returns 0.
 size_t cobs_encode(const uint8_t* in, size_t n, uint8_t* out, size_t capacity);
 size_t cobs_decode(const uint8_t* in, size_t n, uint8_t* out, size_t capacity);
 

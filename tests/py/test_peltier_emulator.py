@@ -1,0 +1,253 @@
+"""The Peltier host API against the emulator on a real pseudo-terminal: the installed
+``fracpp-peltier-emu`` command as a subprocess, PeltierClient over its pty, host loss (kill -9),
+an over-temperature interlock, a reset mid-run; and the in-process PeltierEmulator."""
+import os
+import selectors
+import subprocess
+import sys
+import sysconfig
+import time
+
+import numpy as np
+import pytest
+
+from fracpp import _core
+from fracpp._core import (PeltierClient, PeltierCrcError, PeltierEmulator, PeltierError,
+                          PeltierFaultError, PeltierSample, PeltierStatusError,
+                          PeltierTimeoutError, PeltierVersionError)
+from fracpp.lab import emulator as emu_cli
+
+SPEED = 5.0
+OVER_TEMPERATURE = 1  # fault bit 0 (protocol.hpp)
+
+
+def emulator_command():
+    script = os.path.join(sysconfig.get_path("scripts"), "fracpp-peltier-emu")
+    return [script] if os.path.exists(script) else [sys.executable, "-m", "fracpp.lab.emulator"]
+
+
+def read_line(proc, timeout=30.0):
+    sel = selectors.DefaultSelector()
+    sel.register(proc.stdout, selectors.EVENT_READ)
+    deadline = time.monotonic() + timeout
+    line = b""
+    while not line.endswith(b"\n"):
+        left = deadline - time.monotonic()
+        if left <= 0 or not sel.select(left):
+            raise AssertionError(f"no line from {proc.args} within {timeout} s (got {line!r})")
+        chunk = os.read(proc.stdout.fileno(), 1)
+        if not chunk:
+            raise AssertionError(f"{proc.args} closed stdout (exit {proc.poll()})")
+        line += chunk
+    return line.decode()
+
+
+class EmulatorProcess:
+    def __init__(self, *args):
+        self.proc = subprocess.Popen(emulator_command() + ["--speed", str(SPEED), *args],
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE)
+        first = read_line(self.proc)
+        assert first.startswith("PTY /dev/"), first
+        self.path = first.split(" ", 1)[1].strip()
+
+    def stop(self):
+        """End of file on stdin stops it; returns the exit code."""
+        self.proc.stdin.close()
+        try:
+            return self.proc.wait(timeout=20)
+        finally:
+            if self.proc.poll() is None:
+                self.proc.kill()
+                self.proc.wait()
+            self.proc.stdout.close()
+            self.proc.stderr.close()
+
+
+@pytest.fixture
+def emulator(request):
+    args = getattr(request, "param", ())
+    e = EmulatorProcess("--no-noise", *args)
+    yield e
+    assert e.stop() == 0
+
+
+def connect(path):
+    return PeltierClient(path, timeout=0.2, retries=5, boot_wait=10.0)
+
+
+def settled_sample(client):
+    """Samples until every sensor has been read once since boot."""
+    s = client.sample()
+    for _ in range(2000):
+        if all(f & 1 for f in s.sensor_flags):
+            break
+        s = client.sample()
+    return s
+
+
+def test_exception_hierarchy():
+    assert issubclass(PeltierError, RuntimeError)
+    for exc in (PeltierTimeoutError, PeltierCrcError, PeltierVersionError, PeltierStatusError,
+                PeltierFaultError):
+        assert issubclass(exc, PeltierError)
+
+
+def test_hello_arm_set_and_read_stream(emulator):
+    with connect(emulator.path) as c:
+        assert c.port == emulator.path
+        h = c.hello()
+        assert h["protocol_version"] == 1
+        assert h["firmware"] == "1.0.0"
+        assert len(h["sensor_address"]) == 4
+        assert h["reset_cause"] == "power_on"
+        assert set(h["config"]) >= {"output_limit", "slew_limit", "t_max_c", "t_min_c",
+                                    "lease_min_ms", "lease_max_ms", "stale_ms"}
+        s0 = settled_sample(c)
+        assert isinstance(s0, PeltierSample)
+        # The plate starts at the emulator's ambient, 22 degC.
+        np.testing.assert_allclose(s0.object_c, 22.0, atol=1.0)
+        # object_c is the raw reading in degC: raw * 0.02 K - 273.15.
+        np.testing.assert_allclose(s0.object_c, np.array(s0.object_raw) * 0.02 - 273.15, atol=1e-9)
+        assert s0.object_c.shape == (4,) and s0.ambient_c.shape == (4,)
+        assert not s0.armed
+        c.arm()
+        s = c.set_and_read(50, -50, 1000)
+        assert s.armed and not s.lease_expired
+        for _ in range(200):
+            if s.applied == (50, -50):
+                break
+            s = c.set_and_read(50, -50, 1000)
+        assert s.applied == (50, -50)
+        with pytest.raises(ValueError, match="u1"):
+            c.set_out(300, 0, 100)
+        c.disarm()
+        c.stream(20)
+        got = [c.next_stream_sample(2.0) for _ in range(10)]
+        c.stream(0)
+        assert all(isinstance(g, PeltierSample) for g in got)
+        times = np.array([g.device_time_ms for g in got])
+        assert np.all(np.diff(times) > 0)
+        # Device-paced: the device clock says 20 ms apart.
+        assert np.median(np.diff(times)) == pytest.approx(20, abs=1)
+        st = c.stats()
+        assert st["frames_sent"] > 0 and st["frames_received"] >= st["frames_sent"]
+        assert sum(st["latency_histogram"]["counts"]) == st["round_trips"]
+        assert len(st["latency_histogram"]["edges_ms"]) == len(st["latency_histogram"]["counts"]) + 1
+        assert 0 < st["latency_median_ms"] <= st["latency_p99_ms"]
+        applied = c.set_config(output_limit=100)
+        assert applied["output_limit"] == 100
+    with pytest.raises(PeltierError, match="closed"):
+        c.sample()
+
+
+def test_exclusive_open(emulator):
+    with connect(emulator.path):
+        with pytest.raises(PeltierError, match="exclusive"):
+            connect(emulator.path)
+
+
+HOST = """
+import sys, time
+from fracpp._core import PeltierClient
+c = PeltierClient(sys.argv[1], timeout=0.2, retries=5, boot_wait=10.0)
+c.arm()
+s = c.set_and_read(120, -120, 600)
+for _ in range(500):
+    if s.applied == (120, -120):
+        break
+    s = c.set_and_read(120, -120, 600)
+print("SET", s.applied[0], s.applied[1], s.device_time_ms, flush=True)
+time.sleep(600)
+"""
+
+
+def test_host_loss_zeroes_outputs_within_the_lease(emulator):
+    host = subprocess.Popen([sys.executable, "-c", HOST, emulator.path], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    try:
+        words = read_line(host).split()
+    finally:
+        host.kill()  # SIGKILL: no cleanup runs in the host
+        host.wait()
+        host.stdout.close()
+        host.stderr.close()
+    assert words[:3] == ["SET", "120", "-120"]
+    set_time = int(words[3])
+    with connect(emulator.path) as c:
+        s = c.sample()
+        while s.device_time_ms < set_time + 600 + 50:
+            s = c.sample()
+        assert s.applied == (0, 0)
+        assert s.lease_expired
+
+
+@pytest.mark.parametrize("emulator", [("--fault", "over_temperature_at_s=1.0")], indirect=True)
+def test_over_temperature_is_a_typed_fault(emulator):
+    with connect(emulator.path) as c:
+        settled_sample(c)
+        c.arm()
+        with pytest.raises(PeltierFaultError) as info:
+            # Bounded by device time: the event is at 1 s.
+            while c.set_and_read(10, 10, 1000).device_time_ms < 10000:
+                pass
+        assert info.value.fault_bits & OVER_TEMPERATURE
+        faults = c.faults()
+        assert faults and faults[0]["fault_bits"] & OVER_TEMPERATURE
+        assert faults[0]["value_c"] > c.hello()["config"]["t_max_c"]
+
+
+@pytest.mark.parametrize("emulator", [("--fault", "reset_at_s=1.0")], indirect=True)
+def test_client_recovers_from_a_reset(emulator):
+    with connect(emulator.path) as c:
+        boots0 = c.stats()["boots"]  # the power-on BOOT, if it came during the handshake
+        t = 0
+        while c.stats()["boots"] == boots0 and t < 10000:  # the reset is at 1 s
+            t = max(t, c.sample().device_time_ms)
+        assert c.stats()["boots"] == boots0 + 1
+        assert c.hello()["reset_cause"] == "watchdog"
+        c.arm()
+        assert c.set_and_read(10, 10, 1000).armed
+
+
+def test_in_process_emulator():
+    emu = PeltierEmulator(speed=SPEED, seed=1, noise=False, ambient_c=25.0)
+    assert not emu.running
+    path = emu.start()
+    try:
+        assert emu.running and emu.path == path and emu.speed == SPEED
+        with connect(path) as c:
+            s = settled_sample(c)
+            np.testing.assert_allclose(s.object_c, 25.0, atol=1.0)
+            c.arm()
+            for _ in range(500):
+                if c.set_and_read(40, 0, 2000).applied == (40, 0):
+                    break
+            assert emu.applied == (40, 0)
+            assert emu.armed and emu.fault_bits == 0
+            assert emu.device_time_ms > 0
+    finally:
+        emu.stop()
+    assert not emu.running
+    model = emu.true_model()
+    # Eq. 5.13 (cooling) and eq. 5.14 (heating) as printed in the dissertation.
+    assert model["cooling"][0][0] == {"gain": -0.018, "time_constant": 6.73, "alpha": 0.9}
+    assert model["heating"][1][1] == {"gain": -0.16, "time_constant": 16.0, "alpha": 0.8}
+    assert np.allclose(np.sum(model["sensor_mix"], axis=1), 1.0)
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="unknown key 'nope'"):
+        PeltierEmulator(faults={"nope": 1})
+    with pytest.raises(ValueError, match="speed"):
+        PeltierEmulator(speed=0.0)
+    with pytest.raises(ValueError, match="byte_drop"):
+        PeltierEmulator(faults={"byte_drop": 1.5})
+    with pytest.raises(PeltierError, match="/dev/fracpp-none"):
+        PeltierClient("/dev/fracpp-none")
+    with pytest.raises(ValueError, match="timeout"):
+        PeltierClient("/dev/null", timeout=0.0)
+    with pytest.raises(SystemExit) as info:
+        emu_cli.main(["--fault", "nope=1"])
+    assert info.value.code == 2
+    assert hasattr(_core, "PeltierEmulator")

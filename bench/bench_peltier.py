@@ -103,18 +103,24 @@ def report(title, n, stats, per_call, failures, implausible, wall):
 def soak(minutes, speed):
     proc, path = start_emulator("--speed", str(speed), "--fault", "byte_corrupt=0.01", "--seed", "11")
     try:
-        # Retries must fit a period: 10 attempts of period / 10 each.
-        c = PeltierClient(path, timeout=0.05 / speed / 10, retries=9)
+        # Retries must fit a period: 16 attempts of period / 16 each (a damaged reply is resent
+        # at once; only a damaged request waits out its attempt).
+        c = PeltierClient(path, timeout=0.05 / speed / 16, retries=15)
         c.arm()
         period_wall = 0.05 / speed
         n = int(minutes * 60 / 0.05)
-        missed = lost = errors = 0
+        missed = lost = errors = late_start = slow_call = 0
         prev_time = None
         next_t = time.perf_counter()
         for k in range(n):
+            start = time.perf_counter()
+            if start - next_t > period_wall / 2:
+                late_start += 1  # the host woke late (scheduler), before any link trouble
             next_t += period_wall
             try:
                 s = c.set_and_read(30 if (k // 200) % 2 else -30, 0, 500)
+                if time.perf_counter() - start > period_wall / 2:
+                    slow_call += 1
                 if prev_time is not None and s.device_time_ms - prev_time > 75:
                     missed += 1
                 prev_time = s.device_time_ms
@@ -130,7 +136,8 @@ def soak(minutes, speed):
     finally:
         stop_emulator(proc)
     print(f"\nSoak: 20 Hz for {minutes} device minutes at {speed}x under 1 % corruption: "
-          f"{n} periods, missed periods {missed}, lost samples {lost}, implausible {errors}, "
+          f"{n} periods, missed periods {missed} (host woke late {late_start}, call over half a "
+          f"period {slow_call}), lost samples {lost}, implausible {errors}, "
           f"retries {st['retries']}, CRC errors {st['crc_errors']}, median {st['latency_median_ms']:.3f} ms")
 
 

@@ -190,6 +190,14 @@ TEST(PeltierClient, HandshakeArmAndSetAndRead) {
   EXPECT_EQ(h.board_id, 0x454D5531u);
   EXPECT_EQ(h.sensor_address[0], 0x5A);
   first_full_sample(client);
+  // Outputs need arming: the device's status comes back typed.
+  try {
+    client.set_out(10, 0, 1000);
+    ADD_FAILURE() << "set_out accepted while disarmed";
+  } catch (const StatusError& e) {
+    EXPECT_EQ(e.status(), Status::not_armed);
+  }
+  EXPECT_THROW(client.set_out(256, 0, 1000), std::invalid_argument);
   client.arm();
   const SampleFrame s = client.set_and_read(60, -40, 2000);
   EXPECT_TRUE(s.sample.state_bits & state_armed);
@@ -335,4 +343,23 @@ TEST(PeltierClient, RecoversAfterADeviceReset) {
   const SampleFrame s = client.set_and_read(10, 10, 1000);
   EXPECT_TRUE(s.sample.state_bits & state_armed);
   EXPECT_EQ(emu.status().resets, 1u);
+}
+
+TEST(PeltierClient, StuckSensorFreezesWhileThePlateHeats) {
+  EmulatorOptions o = quiet(10.0);
+  o.faults.stuck_sensor = 1;
+  o.faults.stuck_at_s = 0.0;
+  Emulator emu(o);
+  const std::string path = emu.start();
+  Client client(path, patient());
+  const SampleFrame before = first_full_sample(client);
+  client.arm();
+  // Full heating on both modules for 3 s of device time (eq. 5.14: 0.16 K per count at rest).
+  SampleFrame s = client.set_and_read(-255, -255, 1000);
+  while (s.sample.device_time_ms < before.sample.device_time_ms + 3000) s = client.set_and_read(-255, -255, 1000);
+  client.disarm();
+  EXPECT_EQ(s.sample.object_raw[1], before.sample.object_raw[1]);
+  EXPECT_TRUE(s.sample.sensor_flags[1] & sensor_ok);  // stuck, not failing: only plausibility tells
+  EXPECT_GT(raw_to_celsius(s.sample.object_raw[0]), raw_to_celsius(before.sample.object_raw[0]) + 2.0);
+  EXPECT_GT(raw_to_celsius(s.sample.object_raw[3]), raw_to_celsius(before.sample.object_raw[3]) + 2.0);
 }

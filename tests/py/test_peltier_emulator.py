@@ -111,6 +111,12 @@ def test_hello_arm_set_and_read_stream(emulator):
         np.testing.assert_allclose(s0.object_c, np.array(s0.object_raw) * 0.02 - 273.15, atol=1e-9)
         assert s0.object_c.shape == (4,) and s0.ambient_c.shape == (4,)
         assert not s0.armed
+        with pytest.raises(PeltierStatusError) as info:
+            c.set_out(10, 0, 1000)  # not armed
+        assert info.value.status == 3
+        with pytest.raises(PeltierStatusError) as info:
+            c.set_out(0, 0, h["config"]["lease_min_ms"] - 1)  # lease below the device's bound
+        assert info.value.status == 2
         c.arm()
         s = c.set_and_read(50, -50, 1000)
         assert s.armed and not s.lease_expired
@@ -139,6 +145,13 @@ def test_hello_arm_set_and_read_stream(emulator):
         assert applied["output_limit"] == 100
     with pytest.raises(PeltierError, match="closed"):
         c.sample()
+
+
+def test_command_exits_cleanly_on_sigterm():
+    e = EmulatorProcess()
+    e.proc.terminate()
+    assert e.proc.wait(timeout=20) == 0
+    e.stop()
 
 
 def test_exclusive_open(emulator):

@@ -12,6 +12,8 @@ Example::
 from __future__ import annotations
 
 import argparse
+import os
+import select
 import signal
 import sys
 import threading
@@ -88,18 +90,24 @@ def main(argv: list[str] | None = None) -> int:
     path = emu.start()
     try:
         print(f"PTY {path}", flush=True)
-        if not args.ignore_stdin:
-            def watch_stdin():
-                try:
-                    while sys.stdin.buffer.read1(4096):
-                        pass
-                except (OSError, ValueError, AttributeError):
-                    pass
-                done.set()
-
-            threading.Thread(target=watch_stdin, name="stdin-eof", daemon=True).start()
-        while not done.wait(0.2):
-            pass
+        # End of file on stdin ends the run: watched with select on the raw descriptor (no
+        # thread holding the buffered reader, which would break interpreter shutdown).
+        stdin_fd = None
+        if not args.ignore_stdin and sys.stdin is not None:
+            try:
+                stdin_fd = sys.stdin.fileno()
+            except (OSError, ValueError, AttributeError):
+                stdin_fd = None
+        while not done.is_set():
+            if stdin_fd is None:
+                done.wait(0.2)
+                continue
+            try:
+                ready, _, _ = select.select([stdin_fd], [], [], 0.2)
+                if ready and not os.read(stdin_fd, 4096):
+                    done.set()
+            except OSError:
+                stdin_fd = None
     finally:
         emu.stop()
         for s, h in previous.items():

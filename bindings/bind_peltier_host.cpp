@@ -4,8 +4,10 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "bind.hpp"
 #include "fracpp/peltier/client.hpp"
@@ -102,16 +104,28 @@ class PyClient {
     py::gil_scoped_release release;
     client_ = std::make_unique<Client>(port, o);
   }
-  Client& c() {
+  // Every use holds the lock (taken after the GIL is released), so Python threads sharing a
+  // client take turns instead of racing on the port and the decoder.
+  struct Locked {
+    std::unique_lock<std::mutex> lock;
+    Client& client;
+    Client* operator->() { return &client; }
+  };
+  Locked c() {
+    std::unique_lock<std::mutex> lock(mutex_);
     if (!client_) throw PeltierError("PeltierClient on " + port_ + " is closed");
-    return *client_;
+    return Locked{std::move(lock), *client_};
   }
-  void close() { client_.reset(); }
+  void close() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    client_.reset();
+  }
   const std::string& port() const { return port_; }
   bool closed() const { return !client_; }
 
  private:
   std::string port_;
+  std::mutex mutex_;
   std::unique_ptr<Client> client_;
 };
 
@@ -228,27 +242,27 @@ void bind_peltier_host(py::module_& m) {
         HelloInfo h;
         {
           py::gil_scoped_release r;
-          h = c.c().hello();
+          h = c.c()->hello();
         }
         return hello_dict(h);
       })
-      .def("arm", [](PyClient& c) { c.c().arm(); }, Release())
-      .def("disarm", [](PyClient& c) { c.c().disarm(); }, Release())
-      .def("clear_fault", [](PyClient& c) { c.c().clear_fault(); }, Release())
-      .def("set_out", [](PyClient& c, int u1, int u2, int lease_ms) { c.c().set_out(u1, u2, lease_ms); },
+      .def("arm", [](PyClient& c) { c.c()->arm(); }, Release())
+      .def("disarm", [](PyClient& c) { c.c()->disarm(); }, Release())
+      .def("clear_fault", [](PyClient& c) { c.c()->clear_fault(); }, Release())
+      .def("set_out", [](PyClient& c, int u1, int u2, int lease_ms) { c.c()->set_out(u1, u2, lease_ms); },
            py::arg("u1"), py::arg("u2"), py::arg("lease_ms"), Release())
       .def("set_and_read",
-           [](PyClient& c, int u1, int u2, int lease_ms) { return c.c().set_and_read(u1, u2, lease_ms); },
+           [](PyClient& c, int u1, int u2, int lease_ms) { return c.c()->set_and_read(u1, u2, lease_ms); },
            py::arg("u1"), py::arg("u2"), py::arg("lease_ms"), Release())
-      .def("sample", [](PyClient& c) { return c.c().sample(); }, Release())
-      .def("stream", [](PyClient& c, int period_ms) { c.c().stream(period_ms); }, py::arg("period_ms"), Release())
+      .def("sample", [](PyClient& c) { return c.c()->sample(); }, Release())
+      .def("stream", [](PyClient& c, int period_ms) { c.c()->stream(period_ms); }, py::arg("period_ms"), Release())
       .def("next_stream_sample",
            [](PyClient& c, double timeout) -> py::object {
              SampleFrame s{};
              bool got;
              {
                py::gil_scoped_release r;
-               got = c.c().next_stream_sample(timeout, &s);
+               got = c.c()->next_stream_sample(timeout, &s);
              }
              if (!got) return py::none();
              return py::cast(s);
@@ -257,7 +271,7 @@ void bind_peltier_host(py::module_& m) {
       .def("set_config",
            [](PyClient& c, py::object output_limit, py::object slew_limit, py::object t_max_c, py::object t_min_c,
               py::object lease_min_ms, py::object lease_max_ms, py::object stale_ms) {
-             Config cfg = c.c().config();
+             Config cfg = c.c()->config();
              if (!output_limit.is_none()) cfg.output_limit = require_int_range<uint8_t>(output_limit, 0, 255, "output_limit");
              if (!slew_limit.is_none()) cfg.slew_limit = require_int_range<uint8_t>(slew_limit, 0, 255, "slew_limit");
              if (!t_max_c.is_none()) cfg.t_max_raw = celsius_to_raw(t_max_c.cast<double>());
@@ -268,7 +282,7 @@ void bind_peltier_host(py::module_& m) {
              Config applied;
              {
                py::gil_scoped_release r;
-               applied = c.c().set_config(cfg);
+               applied = c.c()->set_config(cfg);
              }
              return config_dict(applied);
            },
@@ -277,7 +291,7 @@ void bind_peltier_host(py::module_& m) {
            py::arg("lease_max_ms") = py::none(), py::arg("stale_ms") = py::none(),
            "Changes the given limits (others stay); returns the configuration as applied by the device.")
       .def("stats", [](PyClient& c) {
-        const ClientStats s = c.c().stats();
+        const ClientStats s = c.c()->stats();
         py::dict d;
         d["frames_sent"] = s.frames_sent;
         d["frames_received"] = s.frames_received;
@@ -301,7 +315,8 @@ void bind_peltier_host(py::module_& m) {
       })
       .def("faults", [](PyClient& c) {
         py::list out;
-        for (const FaultInfo& f : c.c().faults()) {
+        const std::vector<FaultInfo> faults = c.c()->faults();  // a copy, taken under the lock
+        for (const FaultInfo& f : faults) {
           py::dict d;
           d["fault_bits"] = f.fault_bits;
           d["device_time_ms"] = f.device_time_ms;
@@ -313,9 +328,10 @@ void bind_peltier_host(py::module_& m) {
       })
       .def_property_readonly("port", &PyClient::port)
       .def_property_readonly("closed", &PyClient::closed)
-      .def("close", &PyClient::close)
+      .def("close", &PyClient::close, Release())
       .def("__enter__", [](py::object self) { return self; })
       .def("__exit__", [](PyClient& c, py::args) {
+        py::gil_scoped_release r;
         c.close();
         return false;
       });

@@ -6,6 +6,7 @@ import selectors
 import subprocess
 import sys
 import sysconfig
+import threading
 import time
 
 import numpy as np
@@ -239,6 +240,24 @@ def test_in_process_emulator():
             assert emu.applied == (40, 0)
             assert emu.armed and emu.fault_bits == 0
             assert emu.device_time_ms > 0
+            # Two Python threads sharing the client take turns (the GIL is released in calls).
+            errors = []
+
+            def poll():
+                try:
+                    for _ in range(200):
+                        c.sample()
+                except Exception as exc:  # noqa: BLE001
+                    errors.append(exc)
+
+            before = c.stats()["round_trips"]
+            threads = [threading.Thread(target=poll) for _ in range(2)]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join(timeout=60)
+            assert not errors
+            assert c.stats()["round_trips"] >= before + 400
     finally:
         emu.stop()
     assert not emu.running

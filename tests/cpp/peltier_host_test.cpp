@@ -363,3 +363,15 @@ TEST(PeltierClient, StuckSensorFreezesWhileThePlateHeats) {
   EXPECT_GT(raw_to_celsius(s.sample.object_raw[0]), raw_to_celsius(before.sample.object_raw[0]) + 2.0);
   EXPECT_GT(raw_to_celsius(s.sample.object_raw[3]), raw_to_celsius(before.sample.object_raw[3]) + 2.0);
 }
+
+TEST(PeltierClient, ALostDeviceIsAnErrorNotAHang) {
+  Emulator emu(quiet());
+  const std::string path = emu.start();
+  ClientOptions c = patient();
+  c.timeout = 0.02;
+  c.retries = 2;
+  Client client(path, c);
+  client.sample();
+  emu.stop();  // the master end closes: the line is gone
+  EXPECT_THROW(client.sample(), PeltierError);
+}

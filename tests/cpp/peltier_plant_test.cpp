@@ -123,7 +123,8 @@ TEST(PeltierPlant, StepResponseMatchesMittagLefflerClosedForm) {
     worst = std::max(worst, std::fabs(plant.zones_c()(0) - 22.0 - exact));
     EXPECT_NEAR(plant.zones_c()(1), 22.0, 1e-15);
   }
-  EXPECT_LT(worst, 1e-3 * std::fabs(K * u));
+  // Second order in dt away from t = 0 (about 1e-7 relative at dt = 5 ms).
+  EXPECT_LT(worst, 1e-5 * std::fabs(K * u));
 }
 
 TEST(PeltierPlant, RejectsBadParameters) {

@@ -245,17 +245,25 @@ void bind_peltier_host(py::module_& m) {
           h = c.c()->hello();
         }
         return hello_dict(h);
-      })
-      .def("arm", [](PyClient& c) { c.c()->arm(); }, Release())
+      },
+           "HELLO: protocol_version, firmware ('1.0.0'), board_id, sensor_address (4), config (dict), "
+           "reset_cause (str).")
+      .def("arm", [](PyClient& c) { c.c()->arm(); }, Release(),
+           "Allow non-zero outputs (PeltierFaultError while a fault is latched).")
       .def("disarm", [](PyClient& c) { c.c()->disarm(); }, Release())
-      .def("clear_fault", [](PyClient& c) { c.c()->clear_fault(); }, Release())
+      .def("clear_fault", [](PyClient& c) { c.c()->clear_fault(); }, Release(),
+           "Unlatch the faults (PeltierFaultError while a condition still holds).")
       .def("set_out", [](PyClient& c, int u1, int u2, int lease_ms) { c.c()->set_out(u1, u2, lease_ms); },
-           py::arg("u1"), py::arg("u2"), py::arg("lease_ms"), Release())
+           py::arg("u1"), py::arg("u2"), py::arg("lease_ms"), Release(),
+           "Set the outputs (-255..255) for lease_ms of device time (the heartbeat); needs arm().")
       .def("set_and_read",
            [](PyClient& c, int u1, int u2, int lease_ms) { return c.c()->set_and_read(u1, u2, lease_ms); },
-           py::arg("u1"), py::arg("u2"), py::arg("lease_ms"), Release())
+           py::arg("u1"), py::arg("u2"), py::arg("lease_ms"), Release(),
+           "set_out() and a PeltierSample in one round trip.")
       .def("sample", [](PyClient& c) { return c.c()->sample(); }, Release())
-      .def("stream", [](PyClient& c, int period_ms) { c.c()->stream(period_ms); }, py::arg("period_ms"), Release())
+      .def("stream", [](PyClient& c, int period_ms) { c.c()->stream(period_ms); }, py::arg("period_ms"), Release(),
+           "Device-paced samples every period_ms of device time (0 stops); read them with "
+           "next_stream_sample().")
       .def("next_stream_sample",
            [](PyClient& c, double timeout) -> py::object {
              SampleFrame s{};
@@ -267,7 +275,7 @@ void bind_peltier_host(py::module_& m) {
              if (!got) return py::none();
              return py::cast(s);
            },
-           py::arg("timeout"))
+           py::arg("timeout"), "The next stream sample, or None after timeout seconds (wall clock).")
       .def("set_config",
            [](PyClient& c, py::object output_limit, py::object slew_limit, py::object t_max_c, py::object t_min_c,
               py::object lease_min_ms, py::object lease_max_ms, py::object stale_ms) {
@@ -304,6 +312,7 @@ void bind_peltier_host(py::module_& m) {
         d["fault_frames"] = s.fault_frames;
         d["stream_samples"] = s.stream_samples;
         d["stream_overflows"] = s.stream_overflows;
+        d["unsolicited_lost"] = s.unsolicited_lost;
         d["round_trips"] = s.latency_count;
         d["latency_median_ms"] = s.latency_median_ms;
         d["latency_p99_ms"] = s.latency_p99_ms;

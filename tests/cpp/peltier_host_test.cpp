@@ -375,3 +375,28 @@ TEST(PeltierClient, ALostDeviceIsAnErrorNotAHang) {
   emu.stop();  // the master end closes: the line is gone
   EXPECT_THROW(client.sample(), PeltierError);
 }
+
+TEST(PeltierClient, LostStreamFramesAreCountedFromTheDeviceCounter) {
+  EmulatorOptions o = quiet(5.0);
+  o.seed = 9;
+  o.faults.byte_corrupt = 0.01;
+  Emulator emu(o);
+  const std::string path = emu.start();
+  Client client(path, patient());
+  client.stream(10);
+  SampleFrame first{}, s{};
+  ASSERT_TRUE(client.next_stream_sample(2.0, &first));
+  const uint64_t lost0 = client.stats().unsolicited_lost;
+  uint64_t received = 1;
+  s = first;
+  while (s.sample.device_time_ms < first.sample.device_time_ms + 3000) {
+    ASSERT_TRUE(client.next_stream_sample(2.0, &s));
+    ++received;
+  }
+  client.stream(0);
+  const uint64_t lost = client.stats().unsolicited_lost - lost0;
+  // Device-paced every 10 ms: the device time spanned says how many were sent.
+  const uint64_t sent = (s.sample.device_time_ms - first.sample.device_time_ms) / 10 + 1;
+  EXPECT_GT(lost, 0u);
+  EXPECT_EQ(received + lost, sent);
+}

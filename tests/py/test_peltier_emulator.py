@@ -138,6 +138,7 @@ def test_hello_arm_set_and_read_stream(emulator):
         # Device-paced: the device clock says 20 ms apart.
         assert np.median(np.diff(times)) == pytest.approx(20, abs=1)
         st = c.stats()
+        assert st["stream_samples"] >= 10 and st["unsolicited_lost"] == 0
         assert st["frames_sent"] > 0 and st["frames_received"] >= st["frames_sent"]
         assert sum(st["latency_histogram"]["counts"]) == st["round_trips"]
         assert len(st["latency_histogram"]["edges_ms"]) == len(st["latency_histogram"]["counts"]) + 1

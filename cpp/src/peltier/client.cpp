@@ -208,6 +208,18 @@ bool Client::read_frame(Clock::time_point deadline, Frame* frame, bool* corrupte
 }
 
 bool Client::handle_unsolicited(const Frame& f) {
+  const bool unsolicited = f.type == static_cast<uint8_t>(MsgType::boot) ||
+                           f.type == static_cast<uint8_t>(MsgType::fault) ||
+                           f.type == static_cast<uint8_t>(MsgType::stream_sample);
+  if (unsolicited) {
+    // One device counter for all unsolicited frames (docs/protocol.md): a gap is a lost frame.
+    // A BOOT starts a new count (the core restarted).
+    if (unsolicited_known_ && f.type != static_cast<uint8_t>(MsgType::boot)) {
+      stats_.unsolicited_lost += static_cast<uint8_t>(f.seq - unsolicited_seq_ - 1u);
+    }
+    unsolicited_known_ = true;
+    unsolicited_seq_ = f.seq;
+  }
   if (f.type == static_cast<uint8_t>(MsgType::boot)) {
     ++stats_.boots;
     BootInfo info{};

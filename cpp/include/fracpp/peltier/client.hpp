@@ -67,6 +67,7 @@ struct ClientStats {
   uint64_t frames_sent = 0, frames_received = 0, crc_errors = 0, decode_errors = 0;
   uint64_t retries = 0, timeouts = 0, duplicates = 0, boots = 0, fault_frames = 0;
   uint64_t stream_samples = 0, stream_overflows = 0, version_errors = 0;
+  uint64_t unsolicited_lost = 0;  // gaps in the device's BOOT/FAULT/STREAM_SAMPLE counter
   double latency_median_ms = 0.0, latency_p99_ms = 0.0;  // NaN-free: 0 before any round trip
   uint64_t latency_count = 0;
   std::vector<double> histogram_edges_ms;     // counts[i] in [edges[i], edges[i+1]); last edge inf
@@ -136,6 +137,8 @@ class Client {
   std::deque<SampleFrame> stream_;
   ClientStats stats_;
   std::vector<double> latencies_;   // ring of options_.latency_window
+  bool unsolicited_known_ = false;
+  uint8_t unsolicited_seq_ = 0;     // last unsolicited seq seen
   std::size_t latency_next_ = 0;
 };
 

@@ -639,3 +639,55 @@ TEST_F(Device, RandomSequencesKeepTheSafetyRules) {
   EXPECT_GT(unsolicited(pt::MsgType::fault).size(), 20u);
   EXPECT_GT(unsolicited(pt::MsgType::stream_sample).size(), 100u);
 }
+
+// Retries are exactly-once (docs/protocol.md): a command repeated with the same seq gets the
+// first reply back byte for byte, without a second execution.
+TEST_F(Device, RepeatedCommandIsAnsweredFromTheReplyCache) {
+  ASSERT_EQ(status(command(pt::MsgType::arm)), pt::Status::ok);
+  pt::Frame f{};
+  f.version = pt::kProtocolVersion;
+  f.type = static_cast<uint8_t>(pt::MsgType::set_and_read);
+  f.seq = ++seq;
+  const Bytes payload = set_out_payload(40, -40, 100);
+  f.length = static_cast<uint8_t>(payload.size());
+  for (size_t k = 0; k < payload.size(); ++k) f.payload[k] = payload[k];
+  uint8_t buf[pt::kMaxEncoded];
+  const size_t n = pt::encode_frame(f, buf, sizeof(buf));
+  for (size_t k = 0; k < n; ++k) core.on_byte(buf[k]);
+  ASSERT_FALSE(board.frames.empty());
+  const pt::Frame first = board.frames.back();
+  pt::Sample s1{};
+  ASSERT_TRUE(pt::unpack_sample(first.payload + 1, first.length - 1u, &s1));
+
+  run(60);  // the lease (100 ms) was granted at t0, not renewed by the repeat below
+  const size_t before = board.frames.size();
+  for (size_t k = 0; k < n; ++k) core.on_byte(buf[k]);
+  ASSERT_EQ(board.frames.size(), before + 1);
+  const pt::Frame again = board.frames.back();
+  EXPECT_EQ(again.type, first.type);
+  EXPECT_EQ(again.seq, first.seq);
+  ASSERT_EQ(again.length, first.length);
+  for (uint8_t k = 0; k < first.length; ++k) EXPECT_EQ(again.payload[k], first.payload[k]) << k;
+  EXPECT_EQ(core.duplicates(), 1u);
+
+  run(45);  // 105 ms after the original: expired although the repeat came at 60 ms
+  EXPECT_TRUE(core.lease_expired());
+  EXPECT_EQ(board.out[0], 0);
+  // The next sample is the second one taken: the repeat took none.
+  EXPECT_EQ(sample().counter, s1.counter + 1);
+
+  // The same seq with another payload is a new command, executed.
+  EXPECT_EQ(set_out(10, 10), pt::Status::ok);
+  const uint8_t last = seq;
+  pt::Frame g{};
+  g.version = pt::kProtocolVersion;
+  g.type = static_cast<uint8_t>(pt::MsgType::set_out);
+  g.seq = last;
+  const Bytes other = set_out_payload(20, 20, 1000);
+  g.length = static_cast<uint8_t>(other.size());
+  for (size_t k = 0; k < other.size(); ++k) g.payload[k] = other[k];
+  const size_t m = pt::encode_frame(g, buf, sizeof(buf));
+  for (size_t k = 0; k < m; ++k) core.on_byte(buf[k]);
+  EXPECT_EQ(core.applied(0), 20);
+  EXPECT_EQ(core.duplicates(), 1u);
+}

@@ -40,6 +40,9 @@ DeviceCore::DeviceCore(Hardware& hardware) : hw_(hardware), config_(default_conf
 void DeviceCore::begin() {
   const uint32_t now = hw_.millis();
   decoder_.reset();
+  last_valid_ = false;
+  last_reply_length_ = 0;
+  duplicates_ = 0;
   config_ = default_config();
   armed_ = false;
   fault_bits_ = 0;
@@ -77,11 +80,32 @@ void DeviceCore::begin() {
   send(static_cast<uint8_t>(MsgType::boot), unsolicited_seq_++, payload, n);
 }
 
+// A host that lost a reply resends the command with the same seq (docs/protocol.md, retries).
+// It is answered from the reply cache, not executed again: a repeated SET_AND_READ neither
+// renews the lease from the later arrival nor takes a second sample, and a repeated STREAM
+// keeps its phase. Only the last command is remembered; any other frame replaces it.
+bool DeviceCore::is_repeat(const Frame& in) const {
+  if (!last_valid_ || in.version != last_command_.version || in.type != last_command_.type ||
+      in.seq != last_command_.seq || in.length != last_command_.length)
+    return false;
+  for (uint8_t k = 0; k < in.length; ++k)
+    if (in.payload[k] != last_command_.payload[k]) return false;
+  return true;
+}
+
 void DeviceCore::on_byte(uint8_t byte) {
-  if (decoder_.push(byte)) {
-    ++frames_received_;
-    handle(decoder_.frame());
+  if (!decoder_.push(byte)) return;
+  ++frames_received_;
+  const Frame& in = decoder_.frame();
+  if (is_repeat(in)) {
+    ++duplicates_;
+    if (last_reply_length_ != 0) hw_.write_bytes(last_reply_, last_reply_length_);
+    return;
   }
+  last_command_ = in;
+  last_valid_ = true;
+  last_reply_length_ = 0;
+  handle(in);
 }
 
 void DeviceCore::poll() {
@@ -228,7 +252,7 @@ void DeviceCore::fill_sample(Sample* s) {
   s->state_bits = state;
 }
 
-void DeviceCore::send(uint8_t type, uint8_t seq, const uint8_t* payload, size_t n) {
+void DeviceCore::send(uint8_t type, uint8_t seq, const uint8_t* payload, size_t n, bool keep) {
   Frame f{};
   f.version = kProtocolVersion;
   f.type = type;
@@ -237,7 +261,12 @@ void DeviceCore::send(uint8_t type, uint8_t seq, const uint8_t* payload, size_t 
   for (size_t k = 0; k < n; ++k) f.payload[k] = payload[k];
   uint8_t out[kMaxEncoded];
   const size_t m = encode_frame(f, out, sizeof(out));
-  if (m != 0) hw_.write_bytes(out, m);
+  if (m == 0) return;
+  if (keep) {
+    for (size_t k = 0; k < m; ++k) last_reply_[k] = out[k];
+    last_reply_length_ = m;
+  }
+  hw_.write_bytes(out, m);
 }
 
 void DeviceCore::reply(const Frame& in, Status status, const uint8_t* data, size_t n) {
@@ -245,7 +274,7 @@ void DeviceCore::reply(const Frame& in, Status status, const uint8_t* data, size
   payload[0] = static_cast<uint8_t>(status);
   size_t len = 1;
   for (size_t k = 0; k < n && len < kMaxPayload; ++k) payload[len++] = data[k];
-  send(static_cast<uint8_t>(in.type | kReplyBit), in.seq, payload, len);
+  send(static_cast<uint8_t>(in.type | kReplyBit), in.seq, payload, len, true);
 }
 
 void DeviceCore::reply_status(const Frame& in, Status status) {

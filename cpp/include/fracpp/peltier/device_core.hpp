@@ -69,12 +69,16 @@ class DeviceCore {
   uint32_t decode_errors() const { return decoder_.errors(); }
   bool lease_expired() const { return lease_expired_; }
   uint16_t stream_period_ms() const { return stream_period_ms_; }
+  // Repeated commands (same version, type, seq and payload as the last one handled) answered
+  // from the reply cache instead of being executed again.
+  uint32_t duplicates() const { return duplicates_; }
 
  private:
   void handle(const Frame& in);
   void reply(const Frame& in, Status status, const uint8_t* data, size_t n);
   void reply_status(const Frame& in, Status status);
-  void send(uint8_t type, uint8_t seq, const uint8_t* payload, size_t n);
+  void send(uint8_t type, uint8_t seq, const uint8_t* payload, size_t n, bool keep = false);
+  bool is_repeat(const Frame& in) const;
   void fill_sample(Sample* s);
   bool accept_set_out(const Frame& in, uint32_t now);
   uint16_t conditions(uint32_t now, uint8_t* sensor, uint16_t* value) const;
@@ -109,6 +113,12 @@ class DeviceCore {
   bool have_reading_[kSensors] = {false, false, false, false};
   uint32_t last_good_ms_[kSensors] = {0, 0, 0, 0};
   uint32_t frames_received_ = 0;
+  // Exactly-once replies: the last command's identity and its encoded reply.
+  bool last_valid_ = false;
+  Frame last_command_{};
+  uint8_t last_reply_[kMaxEncoded] = {};
+  size_t last_reply_length_ = 0;
+  uint32_t duplicates_ = 0;
 };
 
 }  // namespace peltier

@@ -96,14 +96,19 @@ class SimBoard final : public pt::Hardware {
   pt::ResetCause reset_cause() override { return pt::ResetCause::power_on; }
 };
 
-SimBoard board;
-pt::DeviceCore core(board);
+// The board and the core live on device_checks()'s stack, so that their RAM is not taken while
+// the codec checks use their large buffers (the chip has 2 KB).
+SimBoard* g_board = nullptr;
+pt::DeviceCore* g_core = nullptr;
+uint8_t g_seq = 0;
 
 uint8_t command(pt::MsgType type, const uint8_t* payload, uint8_t n) {
+  SimBoard& board = *g_board;
+  pt::DeviceCore& core = *g_core;
   pt::Frame f{};
   f.version = pt::kProtocolVersion;
   f.type = static_cast<uint8_t>(type);
-  f.seq = 1;
+  f.seq = ++g_seq;  // a new seq per command: a repeated one is answered from the reply cache
   f.length = n;
   for (uint8_t k = 0; k < n; ++k) f.payload[k] = payload[k];
   uint8_t buf[pt::kMaxEncoded];
@@ -114,6 +119,8 @@ uint8_t command(pt::MsgType type, const uint8_t* payload, uint8_t n) {
 }
 
 void run(uint32_t ms) {
+  SimBoard& board = *g_board;
+  pt::DeviceCore& core = *g_core;
   for (uint32_t t = 0; t < ms; ++t) {
     ++board.now;
     core.poll();
@@ -167,6 +174,10 @@ void codec_checks() {
 }
 
 void device_checks() {
+  SimBoard board;
+  pt::DeviceCore core(board);
+  g_board = &board;
+  g_core = &core;
   board.now = 0xFFFFFF00u;  // the millis wrap falls inside these checks
   core.begin();
   run(20);
@@ -247,7 +258,9 @@ int main() {
   print_u(codec_stack);
   print(" B (their 772 B of test buffers included), device core ");
   print_u(device_stack);
-  print(" B, static RAM ");
+  print(" B (its board and core objects of ");
+  print_u(static_cast<uint16_t>(sizeof(SimBoard) + sizeof(pt::DeviceCore)));
+  print(" B included), static RAM ");
   print_u(reinterpret_cast<uintptr_t>(&__heap_start) - RAMSTART);
   print(" B\n");
   print(failures == 0 ? "selftest: PASS\n" : "selftest: FAIL\n");

@@ -83,14 +83,11 @@ void DeviceCore::begin() {
 // A host that lost a reply resends the command with the same seq (docs/protocol.md, retries).
 // It is answered from the reply cache, not executed again: a repeated SET_AND_READ neither
 // renews the lease from the later arrival nor takes a second sample, and a repeated STREAM
-// keeps its phase. Only the last command is remembered; any other frame replaces it.
+// keeps its phase. Only the last command is remembered (its header and payload CRC; the host
+// increments seq for every new command, so consecutive commands never share a seq).
 bool DeviceCore::is_repeat(const Frame& in) const {
-  if (!last_valid_ || in.version != last_command_.version || in.type != last_command_.type ||
-      in.seq != last_command_.seq || in.length != last_command_.length)
-    return false;
-  for (uint8_t k = 0; k < in.length; ++k)
-    if (in.payload[k] != last_command_.payload[k]) return false;
-  return true;
+  return last_valid_ && in.version == last_version_ && in.type == last_type_ && in.seq == last_seq_ &&
+         in.length == last_length_ && crc16_ccitt_false(in.payload, in.length) == last_crc_;
 }
 
 void DeviceCore::on_byte(uint8_t byte) {
@@ -102,8 +99,12 @@ void DeviceCore::on_byte(uint8_t byte) {
     if (last_reply_length_ != 0) hw_.write_bytes(last_reply_, last_reply_length_);
     return;
   }
-  last_command_ = in;
   last_valid_ = true;
+  last_version_ = in.version;
+  last_type_ = in.type;
+  last_seq_ = in.seq;
+  last_length_ = in.length;
+  last_crc_ = crc16_ccitt_false(in.payload, in.length);
   last_reply_length_ = 0;
   handle(in);
 }

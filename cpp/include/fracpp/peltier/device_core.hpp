@@ -115,7 +115,8 @@ class DeviceCore {
   uint32_t frames_received_ = 0;
   // Exactly-once replies: the last command's identity and its encoded reply.
   bool last_valid_ = false;
-  Frame last_command_{};
+  uint8_t last_version_ = 0, last_type_ = 0, last_seq_ = 0, last_length_ = 0;
+  uint16_t last_crc_ = 0;  // CRC-16 of the last command's payload
   uint8_t last_reply_[kMaxEncoded] = {};
   size_t last_reply_length_ = 0;
   uint32_t duplicates_ = 0;

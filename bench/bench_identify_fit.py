@@ -7,6 +7,7 @@
    (joint LN_BOBYQA fit) at noise levels 0.1 %, 0.5 %, 1 %, 2 %, 5 % of the step amplitude.
 3. Peer: scipy.optimize.least_squares on the same model, its step response evaluated by
    fracpp.mittag_leffler at every sample (the straightforward implementation), same data.
+4. The three structures fitted to the same data, ranked by AIC.
 
 Data come from fracpp.step_response (inverse Laplace), not from the fitting model.
 Run: ``.venv/bin/python bench/bench_identify_fit.py [--quick]``.
@@ -78,6 +79,11 @@ def main():
         print(f"joint  LN_BOBYQA/{crit:4s} {r.time:9.3f} {r.nfev:6d}  {fmt(errors(r.params))}")
     p, dt_s, nfev, ok = scipy_fit(t, y)
     print(f"peer   scipy.least_squares {dt_s:6.3f} {nfev:6d}  {fmt(errors(p))}  (success={ok})")
+
+    print("\nStructure comparison on the same data (joint LN_BOBYQA): AIC, eq. 3.33 (lower is better)")
+    for st in identify.STRUCTURES:
+        r = identify.fit_model(st, t, y, method="joint")
+        print(f"{st:17s} time {r.time:7.3f} s  nfev {r.nfev:5d}  aic {r.aic:10.2f}  success={r.success}")
 
     print("\nNoise sweep (joint LN_BOBYQA): mean +- std of the errors over realisations")
     seeds = range(1, 6 if quick else 21)

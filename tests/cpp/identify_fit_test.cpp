@@ -122,8 +122,12 @@ TEST(FitStructures, TwoOrderAgreesWithInverseResponseOnCommensurateOrders) {
   const VectorXd pi = (VectorXd(6) << 1.2, 0.0, 0.3, 3.0, 2.5, 0.7).finished();
   const VectorXd t = grid(500, 0.04);
   const VectorXd a = model_response(ModelStructure::two_order, pt, 0.04, t.size());
+  const VectorXd c = model_step_response(ModelStructure::two_order, pt, t);
   const VectorXd b = model_step_response(ModelStructure::inverse_response, pi, t);
-  for (Eigen::Index i = 0; i < t.size(); i += 3) EXPECT_NEAR(a[i], b[i], 1e-7) << t[i];
+  for (Eigen::Index i = 0; i < t.size(); i += 3) {
+    EXPECT_NEAR(c[i], b[i], 1e-9) << t[i];  // inverse Laplace
+    EXPECT_NEAR(a[i], b[i], 2e-6) << t[i];  // multi-term solver on dt / 8
+  }
 }
 
 TEST(FitCriteria, ValuesAndAic) {
@@ -267,6 +271,10 @@ TEST(FitModel, AicPrefersTheTrueStructure) {
   const FitResult g = fit_model(ModelStructure::inverse_response, td, yd, VectorXd(), o);
   ASSERT_TRUE(f.success && g.success) << f.message << " / " << g.message;
   EXPECT_LT(f.aic, g.aic);
+  // two_order contains the FOPDT in the limit a2 -> 0: no better fit, two more parameters.
+  const FitResult h = fit_model(ModelStructure::two_order, td, yd, VectorXd(), o);
+  ASSERT_TRUE(h.success) << h.message;
+  EXPECT_LT(f.aic, h.aic);
   // Inverse-response data: the FOPDT cannot produce the undershoot.
   const VectorXd t = grid(300, 0.1);
   VectorXd y(t.size());

@@ -15,6 +15,7 @@
 #include "fracpp/calculus/convolution.hpp"
 #include "fracpp/common/validate.hpp"
 #include "fracpp/lti/laplace.hpp"
+#include "fracpp/solvers/multiterm.hpp"
 #include "fracpp/special/mittag_leffler.hpp"
 
 namespace fracpp::identify {
@@ -284,6 +285,8 @@ class ResponseModel {
       Eigen::VectorXd v;
       if (s_ == ModelStructure::fopdt) {
         v = fopdt_unit(q[1], q[2], tau);
+      } else if (s_ == ModelStructure::two_order) {
+        v = two_order_unit(q, tau);
       } else {
         auto f = [&](const Eigen::Ref<const Eigen::VectorXd>& tt) { return step_no_delay(s_, q, tt); };
         v = tabulated(f, tau, spacing_limit(s_, q));
@@ -347,6 +350,36 @@ class ResponseModel {
         }
         out[i] = 1.0 - (*direct)(-std::pow(x[i], alpha));
       }
+    }
+    return out;
+  }
+
+  // two_order: the non-commensurate inverse Laplace transform needs a costly pole search per
+  // parameter set, so fits integrate a2 D^alpha2 S + a1 D^alpha1 S + S = 1 instead
+  // (solve_multiterm, product-integration trapezoidal rule) on the grid dt / kSubsteps and
+  // interpolate it by local cubics.
+  static constexpr int kSubsteps = 8;
+  Eigen::VectorXd two_order_unit(const Eigen::VectorXd& q, const Eigen::Ref<const Eigen::VectorXd>& tau) const {
+    const double h = dt_ / kSubsteps;
+    const Eigen::Index nf = static_cast<Eigen::Index>(std::ceil(tau.maxCoeff() / h)) + 3;
+    Eigen::VectorXd coeffs(3), orders(3);
+    coeffs << q[1], q[3], 1.0;
+    orders << q[2], q[4], 0.0;
+    const MultitermResult r = solve_multiterm(coeffs, orders, Eigen::VectorXd::Ones(nf), 0.0, h,
+                                              Eigen::VectorXd::Zero(static_cast<Eigen::Index>(std::ceil(q[2]))));
+    Eigen::VectorXd out(tau.size());
+    if (!r.success || !r.y.allFinite()) {
+      out.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return out;
+    }
+    for (Eigen::Index k = 0; k < tau.size(); ++k) {
+      const double x = tau[k] / h;
+      Eigen::Index i = static_cast<Eigen::Index>(std::floor(x));
+      i = std::min<Eigen::Index>(std::max<Eigen::Index>(i, 1), nf - 3);
+      const double f = x - static_cast<double>(i);
+      const double w0 = -f * (f - 1.0) * (f - 2.0) / 6.0, w1 = (f + 1.0) * (f - 1.0) * (f - 2.0) / 2.0;
+      const double w2 = -(f + 1.0) * f * (f - 2.0) / 2.0, w3 = (f + 1.0) * f * (f - 1.0) / 6.0;
+      out[k] = w0 * r.y[i - 1] + w1 * r.y[i] + w2 * r.y[i + 1] + w3 * r.y[i + 2];
     }
     return out;
   }

@@ -18,11 +18,14 @@
 /// y_n = sum_{k<=n} (u_k - u_{k-1}) S(t_n - t_k), S the model's step response, computed by an
 /// FFT convolution (exact for held inputs). S comes from the Mittag-Leffler closed forms
 /// (fopdt: K (1 - E_alpha(-(t-L)^alpha / T)), dissertation eq. 2.10; inverse_response: partial
-/// fractions in s^alpha, terms t^(alpha-gamma) E_{alpha,alpha+1-gamma}(lambda t^alpha)) and, for
-/// the non-commensurate two_order structure, from the numerical inverse Laplace transform
-/// (lti/laplace.hpp). Both are tabulated on a grid uniform in log t (uniform in t past the
-/// point where that spacing reaches the oscillation scale) and interpolated by local cubics,
-/// so one evaluation costs a few hundred special-function values whatever the number of samples.
+/// fractions in s^alpha, terms t^(alpha-gamma) E_{alpha,alpha+1-gamma}(lambda t^alpha)),
+/// tabulated on a grid uniform in log t (uniform in t past the point where that spacing reaches
+/// the oscillation scale) and interpolated by local cubics, so one evaluation costs a few
+/// hundred special-function values whatever the number of samples. The non-commensurate
+/// two_order structure has no such closed form: model_step_response() inverts its Laplace
+/// transform (lti/laplace.hpp; accurate, but its pole search costs ~0.3 s), while
+/// model_response() and the fits integrate its multi-term equation (solvers/multiterm.hpp) on
+/// the grid dt / 8 (relative error ~1e-5, a few ms per evaluation).
 
 #include <string>
 #include <vector>

@@ -5,5 +5,10 @@ from . import relay as _relay, fopdt as _fopdt
 from .relay import *  # noqa: F401,F403
 from .fopdt import *  # noqa: F401,F403
 
-__all__ = []
-__all__ += _relay.__all__ + _fopdt.__all__
+# Time-domain identification and nonlinear processes (fit, nonlinear, inputs).
+from . import fit, nonlinear, inputs
+from .fit import *  # noqa: F401,F403
+from .nonlinear import *  # noqa: F401,F403
+from .inputs import *  # noqa: F401,F403
+
+__all__ = _relay.__all__ + _fopdt.__all__ + fit.__all__ + nonlinear.__all__ + inputs.__all__

@@ -82,6 +82,41 @@ def test_fit_fopdt_other_optimizers(peltier, optimizer):
     check_peltier(res)
 
 
+def _peltier_step(K, T, alpha, L, t):
+    G = fracpp.Fotf([K], [0.0], [T, 1.0], [alpha, 0.0], delay=L)
+    return fracpp.step_response(G, t).outputs
+
+
+def test_delay_scatter_is_at_the_cramer_rao_bound():
+    # The issue asks for L within 2 % at 1 % noise. With 2000 samples of a step response the
+    # Cramer-Rao bound of L itself is about 3.8 % (1 sigma) on this record (and above 2 % for
+    # every record length from 20 to 200 s), so no unbiased estimator meets it realisation by
+    # realisation. What can be asked, and is checked here: no bias beyond what 8 realisations
+    # resolve (3 standard errors of the mean at the bound) and a scatter at the bound, with K, T
+    # and alpha within target every time.
+    # The bound is computed from fracpp.step_response (inverse Laplace), not the fit's model.
+    n, dt, sigma = 2000, 0.05, 0.01 * PELTIER["K"]
+    t = np.arange(n) * dt
+    theta = np.array([PELTIER["K"], PELTIER["T"], PELTIER["alpha"], PELTIER["L"]])
+    J = np.empty((n, 4))
+    for i in range(4):
+        h = 1e-4 * theta[i]
+        e = np.zeros(4)
+        e[i] = h
+        J[:, i] = (_peltier_step(*(theta + e), t) - _peltier_step(*(theta - e), t)) / (2 * h)
+    bound_L = sigma * np.sqrt(np.linalg.inv(J.T @ J)[3, 3])
+    errors = []
+    for seed in range(1, 9):
+        t, y = peltier_data(seed=seed)
+        res = identify.fit_fopdt(t, y, method="joint")
+        check_peltier(res, delay_tol=np.inf)
+        assert abs(res.params["L"] - PELTIER["L"]) <= 3.5 * bound_L, seed
+        errors.append(res.params["L"] - PELTIER["L"])
+    errors = np.asarray(errors)
+    assert abs(errors.mean()) <= 3 * bound_L / np.sqrt(errors.size)
+    assert np.sqrt(np.mean(errors ** 2)) <= 1.6 * bound_L
+
+
 def test_fit_with_input_and_iae_criterion():
     # Integer-order limit against python-control: 2 / (3 s + 1) under a held input.
     t = np.arange(1200) * 0.05

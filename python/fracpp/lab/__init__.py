@@ -1,4 +1,26 @@
 """The Peltier platform from Python: connect to the board or its emulator over the serial
-protocol, run experiments in real time, record everything."""
+protocol, run experiments in real time, record everything.
 
-__all__ = []
+>>> import fracpp.lab as lab
+>>> with lab.connect("emulator", speed=20) as board:
+...     result = lab.step_test(board, input=0, amplitude=80, duration=60, period=0.5)
+"""
+from ._peltier import (PeltierClient, PeltierCrcError, PeltierEmulator, PeltierError,  # noqa: F401
+                       PeltierFaultError, PeltierSample, PeltierStatusError,
+                       PeltierTimeoutError, PeltierVersionError)
+from .loop import OVERRUN_POLICIES, LoopOverrunError, LoopStats, RealTimeLoop  # noqa: F401
+from .historian import COLUMNS, Historian, load_run  # noqa: F401
+from .board import Board, Channel, NoPortError, connect, find_ports  # noqa: F401
+from . import experiments, plotting  # noqa: F401
+from .experiments import (ExperimentResult, ambient_check, prbs_sequence, prbs_test,  # noqa: F401
+                          relay_test, run_open_loop, stair_test, step_test)
+from .plotting import LivePlot  # noqa: F401
+
+__all__ = ["connect", "find_ports", "Board", "Channel", "NoPortError",
+           "RealTimeLoop", "LoopStats", "LoopOverrunError", "OVERRUN_POLICIES",
+           "Historian", "load_run", "COLUMNS",
+           "ExperimentResult", "run_open_loop", "ambient_check", "step_test", "stair_test",
+           "prbs_test", "prbs_sequence", "relay_test", "LivePlot",
+           "PeltierClient", "PeltierSample", "PeltierEmulator", "PeltierError",
+           "PeltierTimeoutError", "PeltierCrcError", "PeltierVersionError", "PeltierStatusError",
+           "PeltierFaultError"]

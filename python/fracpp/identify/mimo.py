@@ -1,0 +1,299 @@
+"""MIMO identification channel by channel (issue 5; dissertation section 7.1, workflow step 4).
+
+For an n x m process, every element ``P[i, j]`` (input j to output i) is identified by a SISO
+experiment on input j with the other inputs held, fed back from output i; the elements are
+assembled into a :class:`~fracpp.TfMatrix`, and the static and frequency-dependent RGA
+(dissertation 4.2.5, eq. 4.23) with a suggested pairing are reported.
+
+The default experiment is the relay route of section 3.3.3: a biased relay for the static gain K
+(eq. 3.69), two relay tests (an ideal relay and the FO-integrator relay, or a relay with an
+integer integrator) for two frequency points, and :func:`~fracpp.identify.fopdt_from_relays` for
+T, alpha (eqs. 3.71-3.72) and L (eq. 3.68).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..lti import Fotf
+from ..mimo import TfMatrix, rga, rga_pairing
+
+__all__ = ["identify_mimo", "MimoIdentification", "ElementIdentification", "relay_element"]
+
+
+@dataclass
+class ElementIdentification:
+    """One element ``P[output, input]`` of a MIMO identification.
+
+    Attributes
+    ----------
+    output, input : int
+        Indices into the process (sensor index on a board).
+    success : bool
+    message : str
+    model : Fotf or None
+        The identified element (FOPDT ``K e^{-Ls} / (T s^alpha + 1)`` for the relay route).
+    experiments : list
+        The experiment results it came from (relay results, lab records, ...).
+    """
+
+    output: int
+    input: int
+    success: bool
+    message: str
+    model: Fotf | None = None
+    experiments: list = field(default_factory=list)
+
+    @property
+    def parameters(self):
+        """``dict(K, T, alpha, L)`` of an FOPDT model ``K e^{-Ls}/(T s^alpha + 1)`` (else None)."""
+        return fopdt_parameters(self.model)
+
+
+def fopdt_parameters(model):
+    """``dict(K, T, alpha, L)`` if ``model`` is ``K e^{-Ls}/(T s^alpha + 1)``, else None."""
+    if model is None:
+        return None
+    nc, ne = model.num_terms()
+    dc, de = model.den_terms()
+    nc, ne, dc, de = map(np.asarray, (nc, ne, dc, de))
+    if nc.size != 1 or abs(ne[0]) > 1e-12 or dc.size != 2:
+        return None
+    k0 = int(np.argmin(de))
+    k1 = 1 - k0
+    if abs(de[k0]) > 1e-12 or dc[k0] == 0:
+        return None
+    return {"K": float(nc[0] / dc[k0]), "T": float(dc[k1] / dc[k0]), "alpha": float(de[k1]),
+            "L": float(model.delay)}
+
+
+@dataclass
+class MimoIdentification:
+    """Result of :func:`identify_mimo`.
+
+    Attributes
+    ----------
+    success : bool
+        Every element identified (and, for a square process, the RGA computed).
+    message : str
+    model : TfMatrix or None
+        The identified matrix (None unless every element succeeded).
+    elements : list of lists of ElementIdentification
+        ``elements[i][j]`` for output ``outputs[i]`` and input ``inputs[j]``.
+    inputs, outputs : list of int
+        Which process inputs / outputs (sensor indices) the rows and columns are.
+    static_rga : ndarray (n, n) or None
+    omega : ndarray or None
+        Frequencies (rad/s) of ``rga``.
+    frequency_rga : ndarray (n, n, len(omega)) complex, or None
+    pairing : RgaPairing or None
+        From the static RGA (``fracpp.rga_pairing``).
+    """
+
+    success: bool
+    message: str
+    model: TfMatrix | None
+    elements: list
+    inputs: list
+    outputs: list
+    static_rga: np.ndarray | None = None
+    omega: np.ndarray | None = None
+    frequency_rga: np.ndarray | None = None
+    pairing: object = None
+
+    def table(self):
+        """The identified parameters as a list of rows ``(output, input, K, T, alpha, L, msg)``."""
+        rows = []
+        for row in self.elements:
+            for e in row:
+                p = e.parameters or {}
+                rows.append((e.output, e.input, p.get("K"), p.get("T"), p.get("alpha"),
+                             p.get("L"), e.message))
+        return rows
+
+
+def _is_board(process):
+    return hasattr(process, "channel") and callable(process.channel)
+
+
+def _sign_of(x):
+    return 1.0 if x >= 0 else -1.0
+
+
+def relay_element(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None,
+                  gain_sign=None, **options):
+    """Identify one SISO element by the relay route of section 3.3.3.
+
+    Runs, on ``source`` (a :class:`~fracpp.Fotf` or a live sample source, see
+    :func:`fracpp.identify.relay_experiment`): a biased relay (bias ``bias``, default
+    ``amplitude / 2``) for K by eq. 3.69, an ideal relay (with ``hysteresis``) for the first
+    frequency point, and the FO-integrator relay ``1/s^alpha`` in front (``alpha`` default 0.5;
+    1 gives the integer relay with an integrator) for the second; then
+    :func:`~fracpp.identify.fopdt_from_relays`.
+
+    Returns
+    -------
+    ElementIdentification (``output``/``input`` set by the caller)
+    """
+    from . import Relay, fopdt_from_relays, relay_experiment
+
+    if not (math.isfinite(amplitude) and amplitude > 0):
+        raise ValueError(f"amplitude must be > 0, got {amplitude}")
+    bias = 0.5 * amplitude if bias is None else float(bias)
+    alpha = 0.5 if alpha is None else float(alpha)
+    common = dict(options)
+    if gain_sign is not None:
+        common["sign"] = _sign_of(gain_sign)
+    experiments = []
+    runs = (("biased", Relay("biased", amplitude=amplitude, bias=bias, hysteresis=hysteresis)),
+            ("ideal", Relay("ideal", amplitude=amplitude, hysteresis=hysteresis)),
+            ("fo_integrator", Relay("fo_integrator", amplitude=amplitude, alpha=alpha,
+                                    hysteresis=hysteresis)))
+    for what, relay in runs:
+        res = relay_experiment(source, relay, **common)
+        experiments.append(res)
+        if not res.success:
+            return ElementIdentification(-1, -1, False, f"{what} relay: {res.message}", None,
+                                         experiments)
+    fit = fopdt_from_relays(*experiments)
+    if not fit.success:
+        return ElementIdentification(-1, -1, False, f"FOPDT from relays: {fit.message}", None,
+                                     experiments + [fit])
+    return ElementIdentification(-1, -1, True, fit.message, fit.model, experiments + [fit])
+
+
+def _default_omega(models):
+    wc = []
+    for g in models:
+        p = fopdt_parameters(g)
+        if p and p["T"] > 0 and p["alpha"] > 0:
+            wc.append(p["T"] ** (-1.0 / p["alpha"]))
+    if not wc:
+        return np.logspace(-3, 2, 60)
+    return np.logspace(math.log10(min(wc)) - 2, math.log10(max(wc)) + 2, 60)
+
+
+def identify_mimo(process, experiment="relay", inputs=None, outputs=None, omega=None, hold=0.0,
+                  dt=0.5, settle=0.0, progress=None, **options):
+    """Identify an n x m process element by element; assemble the matrix; RGA and pairing.
+
+    Parameters
+    ----------
+    process : TfMatrix or Board
+        A simulated process (every element a :class:`~fracpp.Fotf`, simulated by the experiment
+        in closed loop), or a connected :class:`fracpp.lab.Board` (each element through
+        ``board.channel(input=j, output=i, hold=hold, period=dt)`` with the board armed; the
+        outputs are zeroed and the board disarmed after every element).
+    experiment : "relay" or callable
+        ``"relay"``: :func:`relay_element` with ``**options`` (``amplitude``, ``bias``,
+        ``hysteresis``, ``alpha``, and what ``relay_experiment`` accepts). A callable
+        ``experiment(source, output, input) -> ElementIdentification``-like (``success``,
+        ``message``, ``model``) for other routes.
+    inputs, outputs : list of int, optional
+        Which inputs / outputs to use (default: all of a TfMatrix; ``[0, 1]`` and ``[0, 1]``
+        sensors for a board, i.e. the 2x2 platform).
+    omega : array_like, optional
+        Frequencies (rad/s) for the frequency-dependent RGA (default: two decades around the
+        identified corner frequencies).
+    hold : float or sequence
+        Value(s) of the inputs not excited (board only; a simulated process is held at 0, which
+        for a linear model is the same).
+    dt : float
+        Sample period of the board channels (device s).
+    settle : float
+        Device seconds with the outputs off after each board element (lets the plate return
+        towards its operating point).
+    progress : callable(done, total, text), optional
+
+    Returns
+    -------
+    MimoIdentification
+        ``success=False`` with the failing elements named when any element fails; no exception
+        for an experiment that does not work out.
+    """
+    board = _is_board(process)
+    if board:
+        ins = [0, 1] if inputs is None else [int(j) for j in inputs]
+        outs = [0, 1] if outputs is None else [int(i) for i in outputs]
+    else:
+        if not isinstance(process, TfMatrix):
+            raise ValueError("process must be a TfMatrix or a lab Board (with .channel), got "
+                             f"{type(process).__name__}")
+        ins = list(range(process.ninputs)) if inputs is None else [int(j) for j in inputs]
+        outs = list(range(process.noutputs)) if outputs is None else [int(i) for i in outputs]
+        for j in ins:
+            if not 0 <= j < process.ninputs:
+                raise ValueError(f"inputs: index {j} outside 0..{process.ninputs - 1}")
+        for i in outs:
+            if not 0 <= i < process.noutputs:
+                raise ValueError(f"outputs: index {i} outside 0..{process.noutputs - 1}")
+            for j in ins:
+                if not isinstance(process[i, j], Fotf):
+                    raise ValueError(f"element [{i}, {j}] must be a Fotf to be simulated, got "
+                                     f"{type(process[i, j]).__name__}")
+    if not ins or not outs:
+        raise ValueError("inputs and outputs must not be empty")
+    if experiment == "relay":
+        def run(source, i, j):
+            return relay_element(source, **options)
+    elif callable(experiment):
+        if options:
+            raise ValueError(f"options {sorted(options)} only apply to experiment='relay'")
+        run = experiment
+    else:
+        raise ValueError(f"experiment must be 'relay' or a callable, got {experiment!r}")
+
+    total = len(ins) * len(outs)
+    elements = []
+    done = 0
+    for i in outs:
+        row = []
+        for j in ins:
+            if progress is not None:
+                progress(done, total, f"element y{i} <- u{j + 1}")
+            if board:
+                process.arm()
+                try:
+                    source = process.channel(input=j, output=i, hold=hold, period=dt)
+                    res = run(source, i, j)
+                finally:
+                    process.safe()
+                    if settle > 0:
+                        process.wait(settle)
+            else:
+                res = run(process[i, j], i, j)
+            e = ElementIdentification(i, j, bool(res.success), str(res.message),
+                                      getattr(res, "model", None),
+                                      list(getattr(res, "experiments", [res])))
+            row.append(e)
+            done += 1
+        elements.append(row)
+    if progress is not None:
+        progress(done, total, "done")
+
+    failed = [f"P[y{e.output}, u{e.input + 1}]: {e.message}" for r in elements for e in r
+              if not e.success or e.model is None]
+    if failed:
+        return MimoIdentification(False, f"{len(failed)} of {total} elements failed: "
+                                  + "; ".join(failed), None, elements, ins, outs)
+    model = TfMatrix([[e.model for e in r] for r in elements],
+                     inputs=[f"u{j + 1}" for j in ins], outputs=[f"y{i}" for i in outs])
+    if len(ins) != len(outs):
+        return MimoIdentification(True, f"identified {len(outs)} x {len(ins)} elements; the RGA "
+                                  "needs a square selection (pass inputs=/outputs=)", model,
+                                  elements, ins, outs)
+    w = _default_omega([e.model for r in elements for e in r]) if omega is None else \
+        np.asarray(omega, dtype=float).reshape(-1)
+    try:
+        L0 = rga(model)
+        Lw = rga(model, w)
+        pairing = rga_pairing(L0)
+    except ValueError as err:
+        return MimoIdentification(False, f"identified all elements, but the RGA failed: {err}",
+                                  model, elements, ins, outs, omega=w)
+    pairs = ", ".join(f"y{outs[p]}-u{ins[q] + 1}" for p, q in pairing.pairs)
+    return MimoIdentification(True, f"identified {total} elements; pairing {pairs} "
+                              f"({pairing.message})", model, elements, ins, outs, L0, w, Lw,
+                              pairing)

@@ -1,0 +1,473 @@
+"""Connect to the Peltier board or its emulator; a safe context manager; channel adapters.
+
+>>> import fracpp.lab
+>>> with fracpp.lab.connect("emulator", speed=20) as board:      # or connect() for the board
+...     board.arm()
+...     s = board.set_and_read(60, 0)
+...     ch = board.channel(input=0, output=0, period=0.5)        # identification source
+...     y = ch.step(60.0)
+"""
+from __future__ import annotations
+
+import glob
+import math
+import os
+import select
+import subprocess
+import sys
+import time
+import weakref
+
+import numpy as np
+
+from . import _peltier
+from .historian import Historian
+from .loop import RealTimeLoop
+
+__all__ = ["connect", "find_ports", "Board", "Channel", "NoPortError", "SUPPORTED_FIRMWARE_MAJOR"]
+
+SUPPORTED_FIRMWARE_MAJOR = 1
+PORT_ENV = "FRACPP_PORT"
+
+
+class NoPortError(_peltier.PeltierError):
+    """No serial port was given and none was found."""
+
+
+def find_ports():
+    """Candidate serial ports of a board, best first.
+
+    Arduino entries of ``/dev/serial/by-id`` first (stable names), then ``/dev/ttyACM*`` (the
+    Uno's USB CDC) and ``/dev/ttyUSB*`` (USB-serial adapters). Duplicates (a by-id link and its
+    target) are listed once.
+    """
+    out, seen = [], set()
+    for pattern in ("/dev/serial/by-id/*Arduino*", "/dev/ttyACM*", "/dev/ttyUSB*"):
+        for p in sorted(glob.glob(pattern)):
+            real = os.path.realpath(p)
+            if real not in seen:
+                seen.add(real)
+                out.append(p)
+    return out
+
+
+def _wait_line(stream, timeout):
+    """One line from a subprocess pipe within ``timeout`` s (None on timeout or EOF)."""
+    deadline = time.monotonic() + timeout
+    buf = b""
+    fd = stream.fileno()
+    while time.monotonic() < deadline:
+        r, _, _ = select.select([fd], [], [], max(0.0, deadline - time.monotonic()))
+        if not r:
+            break
+        chunk = os.read(fd, 1)
+        if not chunk:
+            return None
+        buf += chunk
+        if chunk == b"\n":
+            return buf.decode("utf-8", "replace").strip()
+    return None
+
+
+class EmulatorProcess:
+    """``fracpp-peltier-emu`` as a subprocess (``python -m fracpp.lab.emulator``).
+
+    Started with its stdin on a pipe: the emulator ends on stdin EOF, so it never outlives this
+    process even when it is killed.
+    """
+
+    def __init__(self, speed=1.0, seed=0, noise=True, faults=None, start_timeout=30.0):
+        cmd = [sys.executable, "-m", "fracpp.lab.emulator", "--speed", repr(float(speed)),
+               "--seed", str(int(seed))]
+        if not noise:
+            cmd.append("--no-noise")
+        for key, value in (faults or {}).items():
+            cmd += ["--fault", f"{key}={value}"]
+        self.command = cmd
+        self.speed = float(speed)
+        self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE)
+        line = _wait_line(self.proc.stdout, start_timeout)
+        if line is None or not line.startswith("PTY "):
+            err = self._stop_and_stderr()
+            raise _peltier.PeltierError(
+                f"the emulator did not announce its pty within {start_timeout:g} s "
+                f"(first line {line!r}; stderr: {err.strip()[-500:]!r}); command: {' '.join(cmd)}")
+        self.path = line[4:].strip()
+        self._finalizer = weakref.finalize(self, EmulatorProcess._terminate, self.proc)
+
+    @staticmethod
+    def _terminate(proc, timeout=5.0):
+        if proc.poll() is not None:
+            return proc.returncode
+        try:
+            proc.stdin.close()
+        except OSError:
+            pass
+        proc.terminate()
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(timeout)
+        for s in (proc.stdout, proc.stderr):
+            try:
+                s.close()
+            except OSError:
+                pass
+        return proc.returncode
+
+    def _stop_and_stderr(self):
+        self._terminate(self.proc, timeout=2.0) if self.proc.poll() is None else None
+        try:
+            return self.proc.stderr.read().decode("utf-8", "replace")
+        except (OSError, ValueError):
+            return ""
+
+    @property
+    def running(self):
+        return self.proc.poll() is None
+
+    def stop(self):
+        """Terminate the emulator (SIGTERM, then SIGKILL after 5 s); returns its exit code."""
+        self._finalizer.detach()
+        return self._terminate(self.proc)
+
+
+def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wait=None,
+            **emulator_options):
+    """Open the board (or start the emulator), handshake, and return a :class:`Board`.
+
+    Parameters
+    ----------
+    port : None, str or "emulator"
+        None: ``$FRACPP_PORT`` if set, else the first of :func:`find_ports`. A device path: that
+        port. ``"emulator"``: start ``fracpp-peltier-emu`` on a pseudo-terminal and connect to it.
+    speed : float
+        Device-to-wall time factor. For the emulator it is passed on (its clock runs ``speed``
+        times faster); for a board it must be 1.
+    baud, timeout, retries : serial settings of :class:`PeltierClient` (timeout per attempt, s).
+    boot_wait : float, optional
+        Seconds to wait for the board's BOOT after opening (the Uno resets on open); default 2.5
+        for a board, 0.2 for the emulator (it does not reset).
+    **emulator_options
+        ``seed``, ``noise``, ``faults`` (dict of fault-injection settings) for the emulator.
+
+    Returns
+    -------
+    Board
+        Use it as a context manager: outputs are zeroed and the board disarmed on exit,
+        exceptions and Ctrl-C, and an emulator started here is terminated.
+
+    Raises
+    ------
+    ValueError
+        Bad arguments. :class:`NoPortError` when no port is found.
+        ``PeltierVersionError`` when the firmware/protocol is not supported.
+    """
+    speed = float(speed)
+    if not (math.isfinite(speed) and speed > 0):
+        raise ValueError(f"speed must be a finite factor > 0, got {speed}")
+    emu = None
+    if port == "emulator":
+        emu = EmulatorProcess(speed=speed, **emulator_options)
+        path = emu.path
+        wait = 0.2 if boot_wait is None else boot_wait
+    else:
+        if emulator_options:
+            raise ValueError(f"emulator options {sorted(emulator_options)} need port='emulator'")
+        if speed != 1.0:
+            raise ValueError(f"speed must be 1 for a real board, got {speed}")
+        path = port or os.environ.get(PORT_ENV)
+        if not path:
+            ports = find_ports()
+            if not ports:
+                raise NoPortError("no serial port found (looked for /dev/serial/by-id/*Arduino*, "
+                                  f"/dev/ttyACM*, /dev/ttyUSB*); pass port=, set ${PORT_ENV}, or "
+                                  "use port='emulator'")
+            path = ports[0]
+        wait = 2.5 if boot_wait is None else boot_wait
+    try:
+        client = _peltier.PeltierClient(path, baud=baud, timeout=timeout, retries=retries,
+                                        boot_wait=wait)
+    except BaseException:
+        if emu is not None:
+            emu.stop()
+        raise
+    try:
+        return Board(client, speed=speed, emulator=emu)
+    except BaseException:
+        client.close()
+        if emu is not None:
+            emu.stop()
+        raise
+
+
+def _safe_shutdown(client, lease_ms):
+    """Zero the outputs and disarm; every step tried even if an earlier one fails."""
+    problems = []
+    for what, call in (("zero outputs", lambda: client.set_out(0, 0, lease_ms)),
+                       ("disarm", client.disarm)):
+        try:
+            call()
+        except Exception as e:  # noqa: BLE001 - best effort on the way out, reported
+            problems.append(f"{what}: {type(e).__name__}: {e}")
+    return problems
+
+
+class Board:
+    """A connected Peltier board (or emulator): commands, timing, recording, channels.
+
+    Parameters
+    ----------
+    client : PeltierClient (or an object with its methods)
+    speed : float
+        Device-to-wall time factor (1 for a board).
+    emulator : EmulatorProcess, optional
+        Terminated by :meth:`close`.
+    clock, sleep : callables
+        ``time.monotonic`` and ``time.sleep`` (injectable for tests with a virtual clock).
+
+    Attributes
+    ----------
+    info : dict
+        The HELLO reply (firmware, board_id, sensor_address, config, reset_cause, ...).
+    shutdown_problems : list of str
+        What failed while zeroing/disarming at close (normally empty).
+    """
+
+    def __init__(self, client, speed=1.0, emulator=None, clock=time.monotonic, sleep=time.sleep):
+        self.client = client
+        self.clock = clock
+        self.sleep = sleep
+        self.speed = float(speed)
+        self.emulator = emulator
+        self.closed = False
+        self.shutdown_problems = []
+        self.info = dict(client.hello())
+        fw = str(self.info.get("firmware", ""))
+        try:
+            major = int(fw.split(".")[0])
+        except ValueError:
+            major = None
+        if major != SUPPORTED_FIRMWARE_MAJOR:
+            raise _peltier.PeltierVersionError(
+                f"firmware {fw!r} is not supported (this fracpp speaks firmware "
+                f"{SUPPORTED_FIRMWARE_MAJOR}.x); update the sketch under firmware/")
+        cfg = dict(self.info.get("config", {}))
+        self.lease_min_ms = int(cfg.get("lease_min_ms", 50))
+        self.lease_max_ms = int(cfg.get("lease_max_ms", 10000))
+        self.output_limit = int(cfg.get("output_limit", 255))
+        self._finalizer = weakref.finalize(self, _safe_shutdown, client, self.lease_min_ms)
+
+    # --- commands -------------------------------------------------------------------------
+    @property
+    def port(self):
+        return getattr(self.client, "port", None)
+
+    def lease_for(self, period):
+        """A lease covering ``period`` device seconds three times over, within the device bounds."""
+        ms = int(math.ceil(3000.0 * float(period)))
+        return int(min(max(ms, self.lease_min_ms), self.lease_max_ms))
+
+    def _u(self, u1, u2):
+        lim = self.output_limit
+        vals = []
+        for name, u in (("u1", u1), ("u2", u2)):
+            u = float(u)
+            if not math.isfinite(u):
+                raise ValueError(f"{name} must be finite, got {u}")
+            vals.append(int(max(-lim, min(lim, round(u)))))
+        return vals
+
+    def arm(self):
+        self.client.arm()
+
+    def disarm(self):
+        self.client.disarm()
+
+    def clear_fault(self):
+        self.client.clear_fault()
+
+    def set_out(self, u1, u2, lease_ms=None):
+        """Set both outputs (PWM counts, rounded and clipped to the output limit) with a lease."""
+        a, b = self._u(u1, u2)
+        self.client.set_out(a, b, int(lease_ms or self.lease_for(0.5)))
+
+    def set_and_read(self, u1, u2, lease_ms=None):
+        a, b = self._u(u1, u2)
+        return self.client.set_and_read(a, b, int(lease_ms or self.lease_for(0.5)))
+
+    def sample(self):
+        return self.client.sample()
+
+    def set_config(self, **kwargs):
+        applied = dict(self.client.set_config(**kwargs))
+        self.info["config"] = applied
+        self.lease_min_ms = int(applied.get("lease_min_ms", self.lease_min_ms))
+        self.lease_max_ms = int(applied.get("lease_max_ms", self.lease_max_ms))
+        self.output_limit = int(applied.get("output_limit", self.output_limit))
+        return applied
+
+    def stats(self):
+        return dict(self.client.stats())
+
+    def faults(self):
+        return list(self.client.faults())
+
+    # --- timing and recording -------------------------------------------------------------
+    def wait(self, seconds):
+        """Sleep ``seconds`` of device time (``seconds / speed`` wall seconds)."""
+        if seconds > 0:
+            self.sleep(seconds / self.speed)
+
+    def loop(self, period, overrun="skip", ticks=None):
+        """A :class:`RealTimeLoop` at ``period`` device seconds on this board's time factor."""
+        return RealTimeLoop(period, speed=self.speed, overrun=overrun, ticks=ticks,
+                            clock=self.clock, sleep=self.sleep)
+
+    def metadata(self, **experiment):
+        """Metadata for a record: firmware, board, configuration, link, experiment parameters."""
+        info = self.info
+        return {"firmware": info.get("firmware"), "protocol_version": info.get("protocol_version"),
+                "board_id": info.get("board_id"), "sensor_address": info.get("sensor_address"),
+                "config": info.get("config"), "reset_cause": info.get("reset_cause"),
+                "port": self.port, "speed": self.speed,
+                "emulator": None if self.emulator is None else " ".join(self.emulator.command),
+                "experiment": experiment}
+
+    def historian(self, folder, name, **experiment):
+        """A :class:`Historian` under ``folder`` whose header carries :meth:`metadata`."""
+        return Historian(folder, name=name, metadata=self.metadata(**experiment))
+
+    def channel(self, input=0, output=0, hold=0.0, period=0.5, lease_ms=None, historian=None):
+        """An identification source on one input/output pair (see :class:`Channel`)."""
+        return Channel(self, input=input, output=output, hold=hold, period=period,
+                       lease_ms=lease_ms, historian=historian)
+
+    # --- shutdown -------------------------------------------------------------------------
+    def safe(self):
+        """Zero the outputs and disarm now (the board stays connected). Returns problems."""
+        return _safe_shutdown(self.client, self.lease_min_ms)
+
+    def close(self):
+        """Zero outputs, disarm, close the port, stop an emulator started by :func:`connect`."""
+        if self.closed:
+            return
+        self.closed = True
+        self._finalizer.detach()
+        self.shutdown_problems = _safe_shutdown(self.client, self.lease_min_ms)
+        try:
+            self.client.close()
+        finally:
+            if self.emulator is not None:
+                self.emulator.stop()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        # KeyboardInterrupt is a BaseException and arrives here like any other: outputs are
+        # zeroed and the board disarmed before it propagates.
+        self.close()
+        return False
+
+    def __repr__(self):
+        return (f"Board(port={self.port!r}, firmware={self.info.get('firmware')!r}, "
+                f"board_id={self.info.get('board_id')!r}, speed={self.speed:g})")
+
+
+class Channel:
+    """One input/output pair of the board as an identification source.
+
+    ``step(u)`` sets input ``input`` to ``u`` (PWM counts; the other input held at ``hold``) with
+    a lease, waits one period of device time and returns the object temperature of sensor
+    ``output`` (degC) at its end: the sample-source contract of
+    :func:`fracpp.identify.relay_experiment`.
+
+    Attributes
+    ----------
+    dt : float
+        Sample period in device seconds.
+    time : float
+        Device seconds since the first step.
+    overruns : int
+        Steps whose period the host missed (the output then comes from a longer interval).
+    samples : list
+        Every sample taken (also recorded to ``historian`` if given).
+    """
+
+    def __init__(self, board, input=0, output=0, hold=0.0, period=0.5, lease_ms=None,
+                 historian=None):
+        if input not in (0, 1):
+            raise ValueError(f"input must be 0 or 1 (u1, u2), got {input!r}")
+        if output not in (0, 1, 2, 3):
+            raise ValueError(f"output must be a sensor index 0..3, got {output!r}")
+        period = float(period)
+        if not (math.isfinite(period) and period > 0):
+            raise ValueError(f"period must be > 0 (s), got {period}")
+        h = np.broadcast_to(np.asarray(hold, dtype=float), (2,)).copy()
+        self.board = board
+        self.input = int(input)
+        self.output = int(output)
+        self.hold = h
+        self.dt = period
+        self.lease_ms = int(lease_ms or board.lease_for(period))
+        self.historian = historian
+        self.time = 0.0
+        self.overruns = 0
+        self.samples = []
+        self.inputs = []
+        self._next = None
+        self._t0_ms = None
+
+    def _u(self, u):
+        us = self.hold.copy()
+        us[self.input] = float(u)
+        return us
+
+    def start(self, u=None):
+        """Apply ``u`` (default: the held value) and take the first sample now; returns y."""
+        us = self._u(self.hold[self.input] if u is None else u)
+        s = self.board.set_and_read(us[0], us[1], self.lease_ms)
+        self._record(s, us)
+        self._next = self.board.clock() + self.dt / self.board.speed
+        return float(np.asarray(s.object_c)[self.output])
+
+    def _record(self, s, us):
+        if self._t0_ms is None:
+            self._t0_ms = int(s.device_time_ms)
+        self.time = (int(s.device_time_ms) - self._t0_ms) / 1000.0
+        self.samples.append(s)
+        self.inputs.append(us)
+        if self.historian is not None:
+            self.historian.record(s, u_cmd=self.board._u(*us),
+                                  tag=f"u{self.input + 1}->y{self.output}")
+
+    def step(self, u):
+        """Apply ``u`` for one period and return the output (degC) at its end."""
+        us = self._u(u)
+        Tw = self.dt / self.board.speed
+        clock = self.board.clock
+        if self._next is None:
+            self._next = clock() + Tw
+        self.board.set_out(us[0], us[1], self.lease_ms)
+        now = clock()
+        if now < self._next:
+            self.board.sleep(self._next - now)
+        elif now - self._next >= Tw:
+            self.overruns += 1
+            self._next = now  # re-anchor: keep periods nominal from here on
+        s = self.board.sample()
+        self._next += Tw
+        self._record(s, us)
+        return float(np.asarray(s.object_c)[self.output])
+
+    def data(self):
+        """``(time s, inputs (N, 2), objects (N, 4) degC)`` of the samples taken."""
+        if not self.samples:
+            return np.zeros(0), np.zeros((0, 2)), np.zeros((0, 4))
+        t0 = self._t0_ms
+        t = np.array([(int(s.device_time_ms) - t0) / 1000.0 for s in self.samples])
+        return t, np.asarray(self.inputs, dtype=float), np.array([np.asarray(s.object_c, dtype=float)
+                                                                   for s in self.samples])

@@ -2,3 +2,4 @@
 FOPDT from frequency points, order scanning, nonlinear gains, MIMO element by element."""
 
 __all__ = []
+from .mimo import ElementIdentification, MimoIdentification, identify_mimo  # noqa: E402,F401

@@ -1,0 +1,86 @@
+"""identify_mimo: channel-by-channel identification of a simulated 2x2 FO process whose true
+elements are known (the reference), its RGA against the 2x2 closed form
+lambda11 = 1 / (1 - G12 G21 / (G11 G22)), and the failure reporting."""
+import numpy as np
+import pytest
+
+import fracpp
+from fracpp.identify import ElementIdentification, identify_mimo
+from fracpp.identify.mimo import fopdt_parameters
+
+# Example 1 of section 5.4.1 (the Peltier-like FO process) with dead times added.
+TRUE = {(0, 0): (1.2, 2.0, 0.5, 0.6), (0, 1): (0.6, 3.0, 0.7, 1.0),
+        (1, 0): (0.5, 1.0, 0.8, 0.8), (1, 1): (1.5, 3.0, 0.6, 0.5)}
+
+
+def fopdt(K, T, alpha, L):
+    return fracpp.Fotf([K], [0.0], [T, 1.0], [alpha, 0.0], delay=L)
+
+
+P = fracpp.tf_matrix([[fopdt(*TRUE[0, 0]), fopdt(*TRUE[0, 1])],
+                      [fopdt(*TRUE[1, 0]), fopdt(*TRUE[1, 1])]])
+
+
+def lambda11(G):
+    return 1.0 / (1.0 - G[0][1] * G[1][0] / (G[0][0] * G[1][1]))
+
+
+def test_fopdt_parameters_read_back():
+    assert fopdt_parameters(fopdt(1.2, 2.0, 0.5, 0.6)) == pytest.approx(
+        {"K": 1.2, "T": 2.0, "alpha": 0.5, "L": 0.6})
+    assert fopdt_parameters(fracpp.tf("1/(s^2+s+1)")) is None
+
+
+def test_assembly_rga_and_pairing_from_element_results():
+    seen = []
+
+    def exact(source, i, j):
+        seen.append((i, j))
+        return ElementIdentification(i, j, True, "exact", source)
+
+    r = identify_mimo(P, experiment=exact, omega=[0.01, 0.1, 1.0])
+    assert r.success, r.message
+    assert seen == [(0, 0), (0, 1), (1, 0), (1, 1)]  # one element (input, output pair) at a time
+    K = [[TRUE[i, j][0] for j in range(2)] for i in range(2)]
+    l11 = lambda11(K)
+    assert r.static_rga == pytest.approx(np.array([[l11, 1 - l11], [1 - l11, l11]]), rel=1e-12)
+    for k, w in enumerate([0.01, 0.1, 1.0]):
+        G = [[P[i, j](1j * w) for j in range(2)] for i in range(2)]
+        assert r.frequency_rga[0, 0, k] == pytest.approx(lambda11(G), rel=1e-10)
+        assert r.frequency_rga[0, 1, k] == pytest.approx(1 - lambda11(G), rel=1e-10)
+    # lambda11 = 1 / (1 - 0.3 / 1.8) = 1.2 > 0: diagonal pairing
+    assert l11 == pytest.approx(1.2)
+    assert r.pairing.pairs == [(0, 0), (1, 1)]
+    assert [row[2:6] for row in r.table()][0] == pytest.approx(list(TRUE[0, 0]))
+
+
+def test_a_failing_element_is_reported_not_raised():
+    def flaky(source, i, j):
+        if (i, j) == (1, 0):
+            return ElementIdentification(i, j, False, "no sustained oscillation")
+        return ElementIdentification(i, j, True, "ok", source)
+
+    r = identify_mimo(P, experiment=flaky)
+    assert not r.success and r.model is None
+    assert "P[y1, u1]: no sustained oscillation" in r.message
+    assert r.elements[0][0].success and not r.elements[1][0].success
+
+
+def test_non_square_selection_has_no_rga():
+    r = identify_mimo(P, experiment=lambda s, i, j: ElementIdentification(i, j, True, "", s),
+                      outputs=[0])
+    assert r.success and r.model.shape == (1, 2) and r.static_rga is None
+    assert "square" in r.message
+
+
+@pytest.mark.parametrize("kw, word", [(dict(inputs=[2]), "inputs"), (dict(outputs=[-1]), "outputs"),
+                                      (dict(experiment="pso"), "experiment"),
+                                      (dict(experiment=lambda s, i, j: None, amplitude=2), "options")])
+def test_bad_arguments(kw, word):
+    with pytest.raises(ValueError, match=word):
+        identify_mimo(P, **kw)
+
+
+def test_process_must_be_a_matrix_or_board():
+    with pytest.raises(ValueError, match="process"):
+        identify_mimo([[1.0]])

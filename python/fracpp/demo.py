@@ -1,8 +1,12 @@
-"""A short showcase of fracpp's fractional-calculus core (``python -m fracpp demo``).
+"""The showcase behind ``make demo`` (``python -m fracpp demo``).
 
-Prints a few results against their closed forms and writes three figures:
-Mittag-Leffler relaxation curves, a fractional derivative against its closed form, and the Bode
-plot of an Oustaloup approximation of s^0.5 against the ideal operator.
+1. fracpp's fractional-calculus core: a few results against their closed forms and three
+   figures (Mittag-Leffler relaxation curves, a fractional derivative against its closed form,
+   the Bode plot of an Oustaloup approximation of s^0.5 against the ideal operator).
+2. The lab: the Peltier emulator is started faster than real time and the identification
+   workflow of dissertation section 7.1 runs on the 2x2 platform through the real serial
+   protocol (:func:`fracpp.lab.workflow.platform_workflow`); the report goes to
+   ``<out>/lab/report.md`` and ``report.html``.
 """
 from __future__ import annotations
 
@@ -21,8 +25,24 @@ def _figure():
     return plt
 
 
-def run_demo(out: str = "out") -> list[pathlib.Path]:
-    """Run the showcase, print its figures of merit and return the PNG paths written."""
+#: Device-to-wall time factor of the demo's emulator run (declared in the report).
+DEMO_SPEED = 40.0
+
+
+def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,
+             quick: bool = False) -> list[pathlib.Path]:
+    """Run the showcase, print its figures of merit and return the paths written.
+
+    Parameters
+    ----------
+    out : folder
+    lab : bool
+        Also run the section-7.1 workflow on the emulator (``<out>/lab``).
+    speed : float, optional
+        Emulator time factor (default :data:`DEMO_SPEED`).
+    quick : bool
+        A reduced workflow (one element, short checks) for tests.
+    """
     import fracpp
 
     plt = _figure()
@@ -112,4 +132,24 @@ def run_demo(out: str = "out") -> list[pathlib.Path]:
     plt.close(fig)
 
     print("\nFigures: " + ", ".join(str(p) for p in written))
+    if lab:
+        written += run_lab_demo(folder / "lab", speed=speed, quick=quick)
     return written
+
+
+def run_lab_demo(out, speed=None, quick=False):
+    """The section-7.1 workflow on the emulator; returns the report and figure paths."""
+    from .lab import connect
+    from .lab.workflow import platform_workflow
+
+    speed = DEMO_SPEED if speed is None else float(speed)
+    print(f"\nLab: starting the Peltier emulator at x{speed:g} real time; section-7.1 "
+          "identification workflow through the serial protocol")
+    kw = dict(inputs=(0,), outputs=(0,), ambient_duration=10.0, settle=20.0) if quick else {}
+    with connect("emulator", speed=speed, in_process=True, seed=1) as board:
+        res = platform_workflow(board, out, progress=lambda text: print(f"  {text}", flush=True),
+                                **kw)
+    print(f"  {'ok' if res.success else 'INCOMPLETE'}: {res.message}")
+    print(f"  {res.device_seconds:.0f} s of device time in {res.wall_seconds:.1f} s wall")
+    print(f"  report: {res.report_md}, {res.report_html}")
+    return [res.report_md, res.report_html] + list(res.figures)

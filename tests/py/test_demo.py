@@ -3,7 +3,7 @@ import fracpp.cli
 
 
 def test_demo_writes_its_figures(tmp_path, capsys):
-    assert fracpp.cli.main(["demo", "--out", str(tmp_path)]) == 0
+    assert fracpp.cli.main(["demo", "--out", str(tmp_path), "--no-lab"]) == 0
     printed = capsys.readouterr().out
     # The Oustaloup check value of issue 2 (alpha 0.5, N 2, band [0.01, 100]) is printed.
     assert "45.02266839 deg" in printed

@@ -36,7 +36,12 @@ class ElementIdentification:
     model : Fotf or None
         The identified element (FOPDT ``K e^{-Ls} / (T s^alpha + 1)`` for the relay route).
     experiments : list
-        The experiment results it came from (relay results, lab records, ...).
+        The experiment results it came from (relay results, ...).
+    source : object
+        The sample source used (a board's :class:`~fracpp.lab.Channel` keeps every sample;
+        ``source.data()``), or the simulated element.
+    path : pathlib.Path or None
+        The CSV record of a board element.
     """
 
     output: int
@@ -45,6 +50,8 @@ class ElementIdentification:
     message: str
     model: Fotf | None = None
     experiments: list = field(default_factory=list)
+    source: object = None
+    path: object = None
 
     @property
     def parameters(self):
@@ -176,7 +183,7 @@ def _default_omega(models):
 
 
 def identify_mimo(process, experiment="relay", inputs=None, outputs=None, omega=None, hold=0.0,
-                  dt=0.5, settle=0.0, progress=None, **options):
+                  dt=0.5, settle=0.0, out=None, progress=None, **options):
     """Identify an n x m process element by element; assemble the matrix; RGA and pairing.
 
     Parameters
@@ -205,6 +212,8 @@ def identify_mimo(process, experiment="relay", inputs=None, outputs=None, omega=
     settle : float
         Device seconds with the outputs off after each board element (lets the plate return
         towards its operating point).
+    out : path, optional
+        Board only: folder for one CSV record per element (every sample, with metadata).
     progress : callable(done, total, text), optional
 
     Returns
@@ -253,20 +262,31 @@ def identify_mimo(process, experiment="relay", inputs=None, outputs=None, omega=
         for j in ins:
             if progress is not None:
                 progress(done, total, f"element y{i} <- u{j + 1}")
+            path = None
             if board:
-                process.arm()
+                hist = None
+                if out is not None:
+                    hist = process.historian(out, f"relay_y{i}_u{j + 1}", output=i, input=j,
+                                             hold=hold, dt=dt, experiment=repr(experiment),
+                                             options=repr(options))
+                    path = hist.path
                 try:
-                    source = process.channel(input=j, output=i, hold=hold, period=dt)
+                    process.arm()
+                    source = process.channel(input=j, output=i, hold=hold, period=dt,
+                                             historian=hist)
                     res = run(source, i, j)
                 finally:
                     process.safe()
-                    if settle > 0:
-                        process.wait(settle)
+                    if hist is not None:
+                        hist.close()
+                if settle > 0:
+                    process.wait(settle)
             else:
-                res = run(process[i, j], i, j)
+                source = process[i, j]
+                res = run(source, i, j)
             e = ElementIdentification(i, j, bool(res.success), str(res.message),
                                       getattr(res, "model", None),
-                                      list(getattr(res, "experiments", [res])))
+                                      list(getattr(res, "experiments", [res])), source, path)
             row.append(e)
             done += 1
         elements.append(row)

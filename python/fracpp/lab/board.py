@@ -134,8 +134,32 @@ class EmulatorProcess:
         return self._terminate(self.proc)
 
 
+class InProcessEmulator:
+    """``PeltierEmulator`` in this process (a C++ thread): gives access to ``true_model()``."""
+
+    def __init__(self, speed=1.0, seed=0, noise=True, faults=None, ambient_c=22.0):
+        self.speed = float(speed)
+        self.emulator = _peltier.PeltierEmulator(speed=self.speed, seed=int(seed),
+                                                 ambient_c=float(ambient_c), noise=bool(noise),
+                                                 faults=dict(faults) if faults else None)
+        self.path = self.emulator.start()
+        self.command = (f"PeltierEmulator(speed={self.speed:g}, seed={int(seed)}, "
+                        f"noise={bool(noise)}, faults={faults or {}}) in process")
+
+    @property
+    def running(self):
+        return bool(self.emulator.running)
+
+    def true_model(self):
+        return self.emulator.true_model()
+
+    def stop(self):
+        self.emulator.stop()
+        return 0
+
+
 def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wait=None,
-            **emulator_options):
+            in_process=False, **emulator_options):
     """Open the board (or start the emulator), handshake, and return a :class:`Board`.
 
     Parameters
@@ -150,8 +174,12 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
     boot_wait : float, optional
         Seconds to wait for the board's BOOT after opening (the Uno resets on open); default 2.5
         for a board, 0.2 for the emulator (it does not reset).
+    in_process : bool
+        Emulator only: run ``PeltierEmulator`` in a thread of this process instead of the
+        ``fracpp-peltier-emu`` subprocess (then ``board.true_model()`` is available).
     **emulator_options
-        ``seed``, ``noise``, ``faults`` (dict of fault-injection settings) for the emulator.
+        ``seed``, ``noise``, ``faults`` (dict of fault-injection settings; ``ambient_c`` in
+        process) for the emulator.
 
     Returns
     -------
@@ -170,7 +198,8 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
         raise ValueError(f"speed must be a finite factor > 0, got {speed}")
     emu = None
     if port == "emulator":
-        emu = EmulatorProcess(speed=speed, **emulator_options)
+        emu = (InProcessEmulator if in_process else EmulatorProcess)(speed=speed,
+                                                                    **emulator_options)
         path = emu.path
         wait = 0.2 if boot_wait is None else boot_wait
     else:
@@ -311,6 +340,11 @@ class Board:
 
     def stats(self):
         return dict(self.client.stats())
+
+    def true_model(self):
+        """The in-process emulator's ``true_model()`` (None for a board or a subprocess)."""
+        tm = getattr(self.emulator, "true_model", None)
+        return None if tm is None else tm()
 
     def faults(self):
         return list(self.client.faults())

@@ -1,0 +1,270 @@
+"""The identification workflow of dissertation section 7.1 on the 2x2 Peltier platform.
+
+Steps (numbers of section 7.1): (1) an ambient/steady-state check; (4)-(5) biased-relay and relay
+tests on every input/output pair (the FO-integrator relay included), FOPDT models of all four
+elements (section 3.3.3), the static and frequency-dependent RGA with a pairing (4.2.5); then a
+decoupler design (4.2, eq. 4.14 with the delays of eq. 4.20) with its properness verdict
+(eq. 4.16). Everything runs through the serial protocol; the report goes to ``report.md`` and
+``report.html`` with PNG figures.
+"""
+from __future__ import annotations
+
+import pathlib
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .experiments import ambient_check
+from .report import Report
+
+__all__ = ["WorkflowResult", "platform_workflow", "true_elements", "DEFAULT_RELAY"]
+
+#: Relay settings for the Peltier cooling branch (PWM counts, degC, device s); see
+#: :func:`fracpp.identify.mimo.relay_element`.
+DEFAULT_RELAY = dict(amplitude=80.0, bias=40.0, hysteresis=0.1, alpha=0.5)
+
+
+@dataclass
+class WorkflowResult:
+    success: bool
+    message: str
+    ambient: object
+    identification: object
+    decouplers: dict
+    true_model: object
+    report_md: pathlib.Path | None
+    report_html: pathlib.Path | None
+    figures: list = field(default_factory=list)
+    wall_seconds: float = 0.0
+    device_seconds: float = 0.0
+
+
+def true_elements(true_model, outputs, inputs, direction="cooling"):
+    """The emulator's linear element models as a TfMatrix (None if they cannot be read).
+
+    ``true_model`` is the dict of ``PeltierEmulator.true_model()``.
+    """
+    from ..lti import Fotf
+    from ..mimo import TfMatrix
+
+    if not true_model:
+        return None
+    try:
+        table = true_model[direction] if direction in true_model else true_model
+        rows = []
+        for i in outputs:
+            row = []
+            for j in inputs:
+                e = table[i][j] if not isinstance(table, dict) else table[(i, j)]
+                K, T, a = float(e["gain"]), float(e["time_constant"]), float(e["alpha"])
+                row.append(Fotf([K], [0.0], [T, 1.0], [a, 0.0], delay=float(e.get("delay", 0.0))))
+            rows.append(row)
+        return TfMatrix(rows, inputs=[f"u{j + 1}" for j in inputs],
+                        outputs=[f"y{i}" for i in outputs])
+    except (KeyError, IndexError, TypeError, ValueError):
+        return None
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _element_figure(e, path):
+    plt = _plt()
+    t, u, y = e.source.data()
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 4.5), sharex=True)
+    a1.plot(t, u[:, e.input], lw=1)
+    a1.set(ylabel=f"u{e.input + 1} (counts)",
+           title=f"relay tests on y{e.output} <- u{e.input + 1}: "
+                 + ("ok" if e.success else "FAILED"))
+    a2.plot(t, y[:, e.output], lw=1)
+    a2.set(xlabel="device time (s)", ylabel=f"sensor {e.output} (degC)")
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def _step_figure(ident, truth, path, horizon):
+    from ..timeresp import step_response
+
+    plt = _plt()
+    n, m = len(ident.outputs), len(ident.inputs)
+    t = np.linspace(0.0, horizon, 400)
+    fig, axes = plt.subplots(n, m, figsize=(4 * m, 3 * n), squeeze=False)
+    for a in range(n):
+        for b in range(m):
+            ax = axes[a][b]
+            e = ident.elements[a][b]
+            if truth is not None:
+                ax.plot(t, step_response(truth[a, b], t).outputs.reshape(-1), "k", lw=2,
+                        label="emulator true_model()")
+            if e.model is not None:
+                ax.plot(t, step_response(e.model, t).outputs.reshape(-1), "--",
+                        label="identified FOPDT")
+            ax.set(title=f"y{e.output} <- u{e.input + 1}", xlabel="t (s)",
+                   ylabel="degC per count")
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def _rga_figure(ident, truth, path):
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    w = ident.omega
+    ax.semilogx(w, np.abs(ident.frequency_rga[0, 0]), label="|lambda11(jw)| identified")
+    if truth is not None:
+        from ..mimo import rga
+
+        try:
+            ax.semilogx(w, np.abs(rga(truth, w)[0, 0]), "k--", label="|lambda11(jw)| true")
+        except ValueError:
+            pass
+    ax.set(xlabel="omega (rad/s)", ylabel="|lambda11|", title="frequency-dependent RGA")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def _params_rows(ident, truth):
+    from ..identify.mimo import fopdt_parameters
+
+    rows = []
+    for a, r in enumerate(ident.elements):
+        for b, e in enumerate(r):
+            p = e.parameters or {}
+            tp = fopdt_parameters(truth[a, b]) if truth is not None else None
+            tp = tp or {}
+            rows.append([f"y{e.output} <- u{e.input + 1}", p.get("K"), tp.get("K"), p.get("T"),
+                         tp.get("T"), p.get("alpha"), tp.get("alpha"), p.get("L"), tp.get("L"),
+                         "ok" if e.success else e.message])
+    return rows
+
+
+def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
+                      ambient_duration=30.0, settle=60.0, relay=None, progress=None,
+                      title="fracpp: section-7.1 identification workflow on the Peltier platform"):
+    """Run the section-7.1 workflow on a connected board/emulator and write the report.
+
+    Parameters
+    ----------
+    board : Board
+    out : path
+        Report folder (``report.md``, ``report.html``, figures, ``records/`` CSVs).
+    inputs, outputs : sequences
+        The Peltiers (0, 1) and sensors (default 0 and 3, the sensors on the two Peltiers).
+    period : float
+        Sample period of the relay loops (device s).
+    settle : float
+        Device seconds with the outputs off between elements.
+    relay : dict, optional
+        Options of :func:`fracpp.identify.mimo.relay_element` (default :data:`DEFAULT_RELAY`).
+
+    Returns
+    -------
+    WorkflowResult
+    """
+    from .. import decoupler
+    from ..identify import identify_mimo
+
+    out = pathlib.Path(out)
+    records = out / "records"
+    out.mkdir(parents=True, exist_ok=True)
+    t_wall = time.monotonic()
+    s0 = board.sample()
+    say = progress or (lambda *a: None)
+    rep = Report(title)
+    figures = []
+
+    say("ambient check")
+    amb = ambient_check(board, duration=ambient_duration, period=period, out=records)
+    figures.append(amb.save_png(out / "ambient.png", title="ambient / steady-state check"))
+    rep.h2("1. Ambient / steady-state check")
+    rep.p(f"{amb.message}. Board: firmware {board.info.get('firmware')}, board id "
+          f"{board.info.get('board_id')}, {board.metadata()['emulator'] or board.port}, "
+          f"device time factor x{board.speed:g}.")
+    rep.table(["sensor", "mean (degC)", "drift (degC/min)", "noise (degC)"],
+              [[k, amb.details["mean_c"][k], amb.details["drift_c_per_min"][k],
+                amb.details["noise_c"][k]] for k in range(4)])
+    rep.image(figures[-1], "Outputs off: the four object temperatures")
+
+    opts = dict(DEFAULT_RELAY if relay is None else relay)
+    say("relay identification")
+    ident = identify_mimo(board, inputs=list(inputs), outputs=list(outputs), dt=period,
+                          settle=settle, out=records,
+                          progress=lambda d, n, txt: say(f"element {d + 1}/{n}: {txt}"), **opts)
+    truth = true_elements(board.true_model(), outputs, inputs)
+    rep.h2("2. Relay tests and FOPDT models of the elements")
+    rep.p("Each element y_i <- u_j: a biased relay for the static gain K (eq. 3.69), a relay and "
+          "the FO-integrator relay for two frequency points, T and alpha from eqs. 3.71-3.72 "
+          f"and L from eq. 3.68. Relay settings: {opts}; sample period {period:g} s. "
+          + ident.message)
+    rep.table(["element", "K", "K true", "T", "T true", "alpha", "alpha true", "L", "L true",
+               "status"], _params_rows(ident, truth))
+    for row in ident.elements:
+        for e in row:
+            if e.source is not None and hasattr(e.source, "data"):
+                figures.append(_element_figure(e, out / f"relay_y{e.output}_u{e.input + 1}.png"))
+                rep.image(figures[-1], f"Relay tests on y{e.output} <- u{e.input + 1}")
+    decs = {}
+    if ident.model is not None:
+        horizon = 60.0
+        figures.append(_step_figure(ident, truth, out / "elements_step.png", horizon))
+        rep.image(figures[-1], "Step responses: identified FOPDT elements against the "
+                  "emulator's true linear elements")
+    if ident.static_rga is not None:
+        rep.h2("3. Relative gain array and pairing")
+        rep.table(["", *[f"u{j + 1}" for j in ident.inputs]],
+                  [[f"y{i}", *ident.static_rga[a]] for a, i in enumerate(ident.outputs)])
+        if truth is not None:
+            from ..mimo import rga
+
+            try:
+                rep.p("Static RGA of the true elements: lambda11 = "
+                      f"{float(rga(truth)[0, 0]):.4g} (identified {ident.static_rga[0, 0]:.4g}).")
+            except ValueError as err:
+                rep.p(f"Static RGA of the true elements: {err}")
+        rep.p(f"Pairing: {ident.pairing.pairs} ({ident.pairing.message}).")
+        figures.append(_rga_figure(ident, truth, out / "rga.png"))
+        rep.image(figures[-1], "Frequency-dependent RGA lambda11(jw)")
+    if ident.model is not None and ident.model.shape == (2, 2):
+        rep.h2("4. Decoupler design")
+        rows = []
+        for method in ("simplified", "inverted"):
+            try:
+                d = decoupler(ident.model, method=method)
+                decs[method] = d
+                rows.append([method, "proper" if d.proper else "IMPROPER",
+                             "causal" if d.causal else "artificial delays (eq. 4.20)", d.message])
+            except ValueError as err:
+                rows.append([method, "-", "-", str(err)])
+        rep.table(["method", "properness (eq. 4.16)", "causality", "message"], rows)
+        if "simplified" in decs and decs["simplified"].D is not None:
+            rep.code(repr(decs["simplified"].D))
+    s1 = board.sample()
+    dev = (int(s1.device_time_ms) - int(s0.device_time_ms)) / 1000.0
+    wall = time.monotonic() - t_wall
+    st = board.stats()
+    rep.h2("5. Link")
+    rep.p(f"{dev:.0f} s of device time in {wall:.1f} s wall. Link counters: "
+          + ", ".join(f"{k} {st[k]}" for k in ("frames_sent", "frames_received", "crc_errors",
+                                              "retries", "timeouts") if k in st)
+          + (f"; SET_AND_READ latency median {st['latency_median_ms']:.3f} ms, p99 "
+             f"{st['latency_p99_ms']:.3f} ms" if "latency_median_ms" in st else "") + ".")
+    md, ht = rep.write(out)
+    ok = bool(amb.success and ident.success)
+    msg = ident.message if amb.success else f"{amb.message}; {ident.message}"
+    return WorkflowResult(ok, msg, amb, ident, decs, truth, md, ht, figures, wall, dev)

@@ -424,6 +424,29 @@ def test_connect_needs_a_port_or_the_emulator(monkeypatch):
     with pytest.raises(lab.NoPortError, match="emulator"):
         lab.connect()
     with pytest.raises(ValueError, match="speed"):
-        lab.connect("/dev/ttyACM0", speed=5)
+        lab.connect("/dev/ttyACM0", speed=0)
     with pytest.raises(ValueError, match="emulator options"):
         lab.connect("/dev/ttyACM0", seed=3)
+
+
+def test_progress_bar_is_throttled_and_ends_with_a_newline():
+    import io
+
+    from fracpp.cli import Progress
+
+    buf = io.StringIO()
+    p = Progress("step", stream=buf, interval=3600.0, width=10)
+    for k in range(1, 101):
+        p(k, 100)
+    text = buf.getvalue()
+    # the first call draws, the throttle drops the rest until the final one
+    assert text.count("\r") == 2 and text.endswith("100.0% \n")
+    assert "[##########]" in text and p.calls == 100
+
+
+def test_cli_lab_needs_a_subcommand():
+    import fracpp.cli
+
+    with pytest.raises(SystemExit) as info:
+        fracpp.cli.main(["lab"])
+    assert info.value.code == 2

@@ -168,8 +168,9 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
         None: ``$FRACPP_PORT`` if set, else the first of :func:`find_ports`. A device path: that
         port. ``"emulator"``: start ``fracpp-peltier-emu`` on a pseudo-terminal and connect to it.
     speed : float
-        Device-to-wall time factor. For the emulator it is passed on (its clock runs ``speed``
-        times faster); for a board it must be 1.
+        Device-to-wall time factor. For ``"emulator"`` it is passed on (its clock runs
+        ``speed`` times faster); for a port it must be the factor of the device behind it (1 for
+        a board, the ``--speed`` of an emulator started separately).
     baud, timeout, retries : serial settings of :class:`PeltierClient` (timeout per attempt, s).
     boot_wait : float, optional
         Seconds to wait for the board's BOOT after opening (the Uno resets on open); default 2.5
@@ -205,8 +206,6 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
     else:
         if emulator_options:
             raise ValueError(f"emulator options {sorted(emulator_options)} need port='emulator'")
-        if speed != 1.0:
-            raise ValueError(f"speed must be 1 for a real board, got {speed}")
         path = port or os.environ.get(PORT_ENV)
         if not path:
             ports = find_ports()

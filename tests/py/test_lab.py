@@ -450,3 +450,22 @@ def test_cli_lab_needs_a_subcommand():
     with pytest.raises(SystemExit) as info:
         fracpp.cli.main(["lab"])
     assert info.value.code == 2
+
+
+def test_live_plot_is_throttled_and_saves_a_png(tmp_path):
+    live = lab.LivePlot(min_interval=3600.0)
+    board, client, _ = fake_board(speed=50.0)
+    ex.step_test(board, input=0, amplitude=50.0, duration=5.0, period=0.5, pre=1.0, live=live)
+    assert live.redraws == 1  # the first sample only; the throttle holds the rest back
+    png = live.save(tmp_path / "live.png")
+    assert live.redraws == 2 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(live._t) == 2 + 10
+
+
+def test_experiment_result_plot_renders(tmp_path):
+    board, _, _ = fake_board(speed=50.0)
+    r = ex.step_test(board, input=1, amplitude=50.0, duration=5.0, period=0.5, pre=1.0)
+    png = r.save_png(tmp_path / "r.png")
+    assert png.stat().st_size > 5000
+    t, y = r
+    assert y.shape == (t.size, 4)

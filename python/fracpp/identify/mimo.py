@@ -125,20 +125,26 @@ def _is_board(process):
     return hasattr(process, "channel") and callable(process.channel)
 
 
-def _sign_of(x):
-    return 1.0 if x >= 0 else -1.0
-
-
-def relay_element(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None,
-                  gain_sign=None, **options):
+def relay_element(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None, u0=0.0,
+                  precondition=0.0, **options):
     """Identify one SISO element by the relay route of section 3.3.3.
 
     Runs, on ``source`` (a :class:`~fracpp.Fotf` or a live sample source, see
     :func:`fracpp.identify.relay_experiment`): a biased relay (bias ``bias``, default
-    ``amplitude / 2``) for K by eq. 3.69, an ideal relay (with ``hysteresis``) for the first
-    frequency point, and the FO-integrator relay ``1/s^alpha`` in front (``alpha`` default 0.5;
-    1 gives the integer relay with an integrator) for the second; then
+    ``amplitude / 2``, so that ``|bias| < amplitude``) for K by eq. 3.69, a relay with
+    hysteresis ``hysteresis`` for the first frequency point, and the FO-integrator relay
+    ``1/s^alpha`` (``alpha`` default 0.5) for the second; then
     :func:`~fracpp.identify.fopdt_from_relays`.
+
+    Parameters
+    ----------
+    u0 : float
+        Input operating point (the relay output is added to it).
+    precondition : float
+        Live sources only: seconds at ``u0`` before each relay test, so that the test starts
+        from (close to) a steady operating point.
+    **options
+        Passed to every ``relay_experiment`` (``t_max``, ``sign``, ``baseline_samples``, ...).
 
     Returns
     -------
@@ -150,16 +156,17 @@ def relay_element(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None,
         raise ValueError(f"amplitude must be > 0, got {amplitude}")
     bias = 0.5 * amplitude if bias is None else float(bias)
     alpha = 0.5 if alpha is None else float(alpha)
-    common = dict(options)
-    if gain_sign is not None:
-        common["sign"] = _sign_of(gain_sign)
+    live = not isinstance(source, Fotf)
     experiments = []
     runs = (("biased", Relay("biased", amplitude=amplitude, bias=bias, hysteresis=hysteresis)),
-            ("ideal", Relay("ideal", amplitude=amplitude, hysteresis=hysteresis)),
+            ("hysteresis", Relay("hysteresis", amplitude=amplitude, hysteresis=hysteresis)),
             ("fo_integrator", Relay("fo_integrator", amplitude=amplitude, alpha=alpha,
                                     hysteresis=hysteresis)))
     for what, relay in runs:
-        res = relay_experiment(source, relay, **common)
+        if live and precondition > 0:
+            for _ in range(int(math.ceil(precondition / source.dt))):
+                source.step(u0)
+        res = relay_experiment(source, relay, u0=u0, **options)
         experiments.append(res)
         if not res.success:
             return ElementIdentification(-1, -1, False, f"{what} relay: {res.message}", None,

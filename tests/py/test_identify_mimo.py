@@ -84,3 +84,49 @@ def test_bad_arguments(kw, word):
 def test_process_must_be_a_matrix_or_board():
     with pytest.raises(ValueError, match="process"):
         identify_mimo([[1.0]])
+
+
+# A Peltier-like 2x2 FO process (the gains of eq. 5.13 scaled to 1/100 counts, negative: cooling)
+# with dead times; identified by relay tests through identify_mimo's default route.
+PELTIER = {(0, 0): (-1.8, 6.73, 0.9, 0.5), (0, 1): (-0.8, 6.91, 0.8, 0.8),
+           (1, 0): (-0.7, 6.86, 0.7, 0.9), (1, 1): (-1.9, 6.68, 0.9, 0.6)}
+P2 = fracpp.tf_matrix([[fopdt(*PELTIER[0, 0]), fopdt(*PELTIER[0, 1])],
+                       [fopdt(*PELTIER[1, 0]), fopdt(*PELTIER[1, 1])]])
+
+
+@pytest.fixture(scope="module")
+def relay_identification():
+    return identify_mimo(P2, amplitude=1.0, alpha=0.5, dt=0.02, t_max=3000, settle_periods=4,
+                         min_periods=6, refine=True, omega=[0.05, 0.5, 2.0])
+
+
+def test_relay_route_recovers_every_element(relay_identification):
+    r = relay_identification
+    assert r.success, r.message
+    for row in r.elements:
+        for e in row:
+            K, T, alpha, L = PELTIER[e.output, e.input]
+            p = e.parameters
+            assert p["K"] == pytest.approx(K, rel=0.03), (e.output, e.input)
+            assert p["T"] == pytest.approx(T, rel=0.03), (e.output, e.input)
+            assert p["alpha"] == pytest.approx(alpha, abs=0.005), (e.output, e.input)
+            assert p["L"] == pytest.approx(L, rel=0.005), (e.output, e.input)
+            # biased relay (K), a relay and the FO-integrator relay (two frequency points)
+            kinds = [x.relay.kind for x in e.experiments[:3]]
+            assert kinds == ["biased", "ideal", "fo_integrator"]
+            # the measured points are the true element's response there (exact harmonics)
+            true = fopdt(K, T, alpha, L)
+            for x in e.experiments[1:3]:
+                g = true(1j * x.omega)
+                assert abs(x.G) == pytest.approx(abs(g), rel=0.01)
+                assert np.degrees(np.angle(x.G / g)) == pytest.approx(0.0, abs=1.0)
+
+
+def test_relay_route_rga_against_the_true_elements(relay_identification):
+    r = relay_identification
+    K = [[PELTIER[i, j][0] for j in range(2)] for i in range(2)]
+    assert r.static_rga[0, 0] == pytest.approx(lambda11(K), rel=0.03)
+    for k, w in enumerate([0.05, 0.5, 2.0]):
+        G = [[P2[i, j](1j * w) for j in range(2)] for i in range(2)]
+        assert abs(r.frequency_rga[0, 0, k] - lambda11(G)) <= 0.03 * abs(lambda11(G))
+    assert r.pairing.pairs == [(0, 0), (1, 1)]

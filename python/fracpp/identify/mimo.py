@@ -126,7 +126,7 @@ def _is_board(process):
 
 
 def relay_element(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None, u0=0.0,
-                  precondition=0.0, **options):
+                  precondition=0.0, refine=False, sign="auto", **options):
     """Identify one SISO element by the relay route of section 3.3.3.
 
     Runs, on ``source`` (a :class:`~fracpp.Fotf` or a live sample source, see
@@ -143,8 +143,13 @@ def relay_element(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None, 
     precondition : float
         Live sources only: seconds at ``u0`` before each relay test, so that the test starts
         from (close to) a steady operating point.
+    refine : bool
+        Refine K, T, alpha, L on the recorded limit cycles (``fopdt_from_relays(refine=True)``).
+    sign : 1, -1 or "auto"
+        Gain direction (default: read from the first output change; a cooling channel is -1).
     **options
-        Passed to every ``relay_experiment`` (``t_max``, ``sign``, ``baseline_samples``, ...).
+        Passed to every ``relay_experiment`` (``t_max``, ``dt`` for a simulated element,
+        ``baseline_samples``, ``min_periods``, ...).
 
     Returns
     -------
@@ -159,19 +164,20 @@ def relay_element(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None, 
     live = not isinstance(source, Fotf)
     experiments = []
     runs = (("biased", Relay("biased", amplitude=amplitude, bias=bias, hysteresis=hysteresis)),
-            ("hysteresis", Relay("hysteresis", amplitude=amplitude, hysteresis=hysteresis)),
+            (("hysteresis", Relay("hysteresis", amplitude=amplitude, hysteresis=hysteresis))
+             if hysteresis > 0 else ("ideal", Relay("ideal", amplitude=amplitude))),
             ("fo_integrator", Relay("fo_integrator", amplitude=amplitude, alpha=alpha,
                                     hysteresis=hysteresis)))
     for what, relay in runs:
         if live and precondition > 0:
             for _ in range(int(math.ceil(precondition / source.dt))):
                 source.step(u0)
-        res = relay_experiment(source, relay, u0=u0, **options)
+        res = relay_experiment(source, relay, u0=u0, sign=sign, **options)
         experiments.append(res)
         if not res.success:
             return ElementIdentification(-1, -1, False, f"{what} relay: {res.message}", None,
                                          experiments)
-    fit = fopdt_from_relays(*experiments)
+    fit = fopdt_from_relays(*experiments, refine=refine)
     if not fit.success:
         return ElementIdentification(-1, -1, False, f"FOPDT from relays: {fit.message}", None,
                                      experiments + [fit])
@@ -215,7 +221,7 @@ def identify_mimo(process, experiment="relay", inputs=None, outputs=None, omega=
         Value(s) of the inputs not excited (board only; a simulated process is held at 0, which
         for a linear model is the same).
     dt : float
-        Sample period of the board channels (device s).
+        Sample period: of the board channels (device s), or of the simulated experiments.
     settle : float
         Device seconds with the outputs off after each board element (lets the plate return
         towards its operating point).
@@ -253,7 +259,9 @@ def identify_mimo(process, experiment="relay", inputs=None, outputs=None, omega=
         raise ValueError("inputs and outputs must not be empty")
     if experiment == "relay":
         def run(source, i, j):
-            return relay_element(source, **options)
+            # a simulated element is sampled at dt; a board channel brings its own period
+            return relay_element(source, **options) if board else \
+                relay_element(source, dt=dt, **options)
     elif callable(experiment):
         if options:
             raise ValueError(f"options {sorted(options)} only apply to experiment='relay'")

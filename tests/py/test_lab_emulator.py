@@ -1,0 +1,132 @@
+"""fracpp.lab end to end against the real Peltier emulator on a pseudo-terminal (no mock): the
+subprocess emulator behind connect("emulator"), the context manager's safety checked on the
+emulator's own state, an interlock trip as a typed exception with the data on disk, a step test
+and a relay test through the serial protocol, and the CLI."""
+import math
+import time
+
+import numpy as np
+import pytest
+
+import fracpp
+import fracpp.cli
+import fracpp.lab as lab
+
+SPEED = 20.0
+OVER_TEMPERATURE = 1  # fault bit 0 of the protocol (protocol.hpp: fault_over_temperature)
+
+
+@pytest.fixture
+def emulator():
+    """An in-process emulator whose state the test can inspect; stopped afterwards."""
+    emu = lab.PeltierEmulator(speed=SPEED, seed=3, noise=False)
+    path = emu.start()
+    yield emu, path
+    emu.stop()
+
+
+def wait_for(cond, timeout=5.0):
+    t_end = time.monotonic() + timeout
+    while time.monotonic() < t_end:
+        if cond():
+            return True
+        time.sleep(0.005)
+    return cond()
+
+
+def test_connect_emulator_subprocess_handshake_and_termination():
+    board = lab.connect("emulator", speed=SPEED)
+    with board:
+        assert board.info["firmware"] == "1.0.0"
+        assert board.info["protocol_version"] == 1
+        s = board.sample()
+        assert len(s.object_c) == 4 and np.all(np.abs(np.asarray(s.object_c) - 22.0) < 3.0)
+        proc = board.emulator.proc
+        assert proc.poll() is None
+    assert proc.poll() is not None  # the emulator it started is gone
+
+
+@pytest.mark.parametrize("exc", [RuntimeError, KeyboardInterrupt])
+def test_context_manager_zeroes_and_disarms_the_device(emulator, exc):
+    emu, path = emulator
+    with pytest.raises(exc):
+        with lab.connect(path, speed=SPEED, boot_wait=0.2) as board:
+            board.arm()
+            board.set_out(90, -40, lease_ms=board.lease_max_ms)  # a lease far longer than the test
+            assert wait_for(lambda: tuple(emu.applied) == (90, -40))
+            assert emu.armed
+            raise exc("stop")
+    # on the device itself, right after the exit (long before the lease could expire)
+    assert tuple(emu.applied) == (0, 0)
+    assert not emu.armed
+
+
+def test_interlock_trip_is_a_typed_fault_with_the_data_on_disk(emulator, tmp_path):
+    emu, path = emulator
+    emu.stop()
+    emu2 = lab.PeltierEmulator(speed=SPEED, seed=3, noise=False,
+                               faults={"over_temperature_at_s": 4.0})
+    path = emu2.start()
+    try:
+        with pytest.raises(lab.PeltierFaultError) as info:
+            with lab.connect(path, speed=SPEED, boot_wait=0.2) as board:
+                lab.step_test(board, input=0, amplitude=60, duration=30.0, period=0.25, pre=1.0,
+                              out=tmp_path)
+        assert info.value.fault_bits & OVER_TEMPERATURE
+        assert emu2.fault_bits & OVER_TEMPERATURE and tuple(emu2.applied) == (0, 0)
+    finally:
+        emu2.stop()
+    (csv,) = tmp_path.glob("step_u1-*.csv")
+    meta, cols = lab.load_run(csv)
+    assert meta["firmware"] == "1.0.0" and meta["experiment"]["amplitude"] == 60
+    n = cols["counter"].size
+    # the over-temperature event starts 4 s of device time after boot: the samples up to it
+    assert n >= 8
+    assert np.all(cols["device_time_ms"] <= 4000 + 500)
+    assert np.all(np.diff(cols["device_time_ms"]) > 0)
+
+
+def test_step_test_through_the_protocol(emulator, tmp_path):
+    emu, path = emulator
+    with lab.connect(path, speed=SPEED, boot_wait=0.2) as board:
+        r = lab.step_test(board, input=0, amplitude=100, duration=20.0, period=0.25, pre=2.0,
+                          out=tmp_path)
+    assert r.success, r.message
+    meta, cols = lab.load_run(r.path)
+    n = cols["counter"].size
+    assert n == r.time.size == 8 + 80
+    # every sample of the run is on disk, in order, one period of device time apart
+    assert np.all(np.diff(cols["counter"]) > 0)
+    dt = np.diff(cols["device_time_ms"])
+    assert np.median(dt) == pytest.approx(250, abs=5)
+    # the device applied what the host asked for (no slew limit in the default configuration)
+    assert np.array_equal(cols["applied1"][9:], cols["u1_cmd"][9:])
+    assert set(cols["u1_cmd"][8:]) == {100} and set(cols["u2_cmd"]) == {0}
+    # positive PWM on Peltier 1 cools the plate above it (the negative gains of eq. 5.13)
+    assert r.details["gain"][0] < 0
+    png = r.save_png(tmp_path / "step.png")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_loop_on_the_emulator_reports_device_time_statistics(emulator):
+    emu, path = emulator
+    with lab.connect(path, speed=SPEED, boot_wait=0.2) as board:
+        loop = board.loop(0.1, ticks=40)
+        times = [int(board.sample().device_time_ms) for _ in loop]
+    st = loop.stats()
+    assert st.ticks + st.missed == 40
+    # the device clock advanced by the loop period per tick on average (speed declared right)
+    per_tick = (times[-1] - times[0]) / (len(times) - 1 + st.missed) / 1000.0
+    assert per_tick == pytest.approx(0.1, rel=0.2)
+
+
+def test_cli_diagnose_and_step_against_the_emulator(tmp_path, capsys):
+    assert fracpp.cli.main(["lab", "diagnose", "--port", "emulator", "--speed", "20",
+                            "--rounds", "30", "--polarity", "4"]) == 0
+    text = capsys.readouterr().out
+    assert "firmware: 1.0.0" in text and "round trip" in text and "crc_errors" in text
+    assert "u1 = +100: applied (100, 0)" in text and "u2 = +100: applied (0, 100)" in text
+    assert fracpp.cli.main(["lab", "step", "--port", "emulator", "--speed", "40", "--duration",
+                            "10", "--pre", "2", "--out", str(tmp_path)]) == 0
+    assert len(list(tmp_path.glob("step_u1-*.csv"))) == 1
+    assert len(list(tmp_path.glob("step_u1-*.png"))) == 1

@@ -26,7 +26,7 @@ def _figure():
 
 
 #: Device-to-wall time factor of the demo's emulator run (declared in the report).
-DEMO_SPEED = 40.0
+DEMO_SPEED = 50.0
 
 
 def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,
@@ -145,7 +145,10 @@ def run_lab_demo(out, speed=None, quick=False):
     speed = DEMO_SPEED if speed is None else float(speed)
     print(f"\nLab: starting the Peltier emulator at x{speed:g} real time; section-7.1 "
           "identification workflow through the serial protocol")
-    kw = dict(inputs=(0,), outputs=(0,), ambient_duration=10.0, settle=20.0) if quick else {}
+    from .lab.workflow import DEFAULT_RELAY
+
+    kw = dict(inputs=(0,), outputs=(0,), ambient_duration=10.0, settle=0.0,
+              relay=dict(DEFAULT_RELAY, precondition=100.0, t_max=300.0)) if quick else {}
     with connect("emulator", speed=speed, in_process=True, seed=1) as board:
         res = platform_workflow(board, out, progress=lambda text: print(f"  {text}", flush=True),
                                 **kw)

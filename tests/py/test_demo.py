@@ -1,4 +1,7 @@
 """The showcase behind `make demo` runs end to end and writes real PNG figures."""
+import pytest
+
+import fracpp
 import fracpp.cli
 
 
@@ -12,3 +15,35 @@ def test_demo_writes_its_figures(tmp_path, capsys):
     for p in tmp_path.glob("*.png"):
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         assert p.stat().st_size > 10_000
+
+
+def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
+    """The section-7.1 workflow, reduced to one element, on the emulator through the protocol:
+    the identified element against the emulator's true model (eq. 5.14, heating branch)."""
+    import numpy as np
+
+    import fracpp.lab as lab
+    from fracpp.lab.workflow import DEFAULT_RELAY, platform_workflow
+
+    with lab.connect("emulator", speed=60, in_process=True, seed=2) as board:
+        res = platform_workflow(board, tmp_path, inputs=(0,), outputs=(0,), ambient_duration=10.0,
+                                settle=0.0, relay=dict(DEFAULT_RELAY, precondition=100.0,
+                                                       t_max=300.0))
+        true = board.true_model()["heating"][0][0]
+    assert res.success, res.message
+    e = res.identification.elements[0][0]
+    p = e.parameters
+    # K from a 100 s step of an alpha = 0.8 element: the Mittag-Leffler tail leaves it short
+    assert abs(p["K"] - true["gain"]) <= 0.15 * abs(true["gain"])
+    assert abs(p["alpha"] - true["alpha"]) <= 0.1
+    # the measured frequency points are the true element's magnitude there (the sensor filter
+    # 1/(0.2 s + 1) costs under 1 % at these frequencies)
+    G = fracpp.Fotf([true["gain"]], [0.0], [true["time_constant"], 1.0], [true["alpha"], 0.0])
+    for x in e.experiments[1:3]:
+        assert abs(x.G) == pytest.approx(abs(G(1j * x.omega)), rel=0.03)
+    md = res.report_md.read_text()
+    assert "| y0 <- u1 |" in md and "Relative gain array" in md
+    assert res.report_html.read_text().startswith("<!DOCTYPE html>")
+    for f in res.figures:
+        assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(list((tmp_path / "records").glob("relay_y0_u1-*.csv"))) == 1

@@ -157,8 +157,9 @@ def ambient_check(board, duration=30.0, period=0.5, drift_tolerance=0.2, out=Non
     Returns
     -------
     ExperimentResult
-        ``success`` when every sensor reads, is within its flags, and drifts less than the
-        tolerance; ``details``: ``mean_c``, ``drift_c_per_min``, ``noise_c`` (residual std) per
+        ``success`` when every sensor reads without error flags and no drift exceeds the
+        tolerance by more than three standard errors of the fitted slope; ``details``:
+        ``mean_c``, ``drift_c_per_min`` (with ``drift_se``), ``noise_c`` (residual std) per
         sensor, ``ambient_c`` (mean of the sensors' ambient readings).
     """
     n = max(int(round(duration / period)), 3)
@@ -171,9 +172,14 @@ def ambient_check(board, duration=30.0, period=0.5, drift_tolerance=0.2, out=Non
     resid = y - A @ coef
     drift = coef[1]
     noise = resid.std(axis=0)
+    # standard error of the least-squares slope: a drift counts only when it exceeds the
+    # tolerance by three of them (a short check on noisy sensors cannot tell more)
+    dof = max(t.size - 2, 1)
+    sxx = float(np.sum((t / 60.0 - np.mean(t / 60.0)) ** 2))
+    se = np.sqrt(np.sum(resid**2, axis=0) / dof / sxx) if sxx > 0 else np.full(4, np.inf)
     amb = np.array([np.asarray(s.ambient_c, dtype=float) for s in samples]).mean(axis=0)
     flags_bad = [i for i in range(4) if any(int(s.sensor_flags[i]) != 1 for s in samples)]
-    drifting = [i for i in range(4) if abs(drift[i]) > drift_tolerance]
+    drifting = [i for i in range(4) if abs(drift[i]) > drift_tolerance + 3 * se[i]]
     ok = not drifting and not flags_bad and np.all(np.isfinite(y))
     if ok:
         msg = (f"steady: drift at most {np.max(np.abs(drift)):.3f} degC/min "
@@ -181,13 +187,15 @@ def ambient_check(board, duration=30.0, period=0.5, drift_tolerance=0.2, out=Non
     else:
         parts = []
         if drifting:
-            parts.append("sensors " + ", ".join(f"{i} ({drift[i]:+.3f} degC/min)" for i in drifting)
+            parts.append("sensors " + ", ".join(f"{i} ({drift[i]:+.3f} +- {se[i]:.3f} degC/min)"
+                                                for i in drifting)
                          + f" drift more than {drift_tolerance:g} degC/min")
         if flags_bad:
             parts.append(f"sensors {flags_bad} reported read errors or stale data")
         msg = "not steady: " + "; ".join(parts)
     return ExperimentResult("ambient", bool(ok), msg, t, cmd, applied, y, path, stats,
-                            {"mean_c": y.mean(axis=0), "drift_c_per_min": drift, "noise_c": noise,
+                            {"mean_c": y.mean(axis=0), "drift_c_per_min": drift, "drift_se": se,
+                             "noise_c": noise,
                              "ambient_c": amb})
 
 

@@ -20,9 +20,65 @@ from .report import Report
 
 __all__ = ["WorkflowResult", "platform_workflow", "true_elements", "DEFAULT_RELAY"]
 
-#: Relay settings for the Peltier cooling branch (PWM counts, degC, device s); see
-#: :func:`fracpp.identify.mimo.relay_element`.
-DEFAULT_RELAY = dict(amplitude=80.0, bias=40.0, hysteresis=0.1, alpha=0.5)
+#: Relay settings on the Peltier platform (PWM counts, device s). The operating point u0 and
+#: every relay level stay in the heating branch (u <= 0, eq. 5.14), where the emulated plate is
+#: linear: the cooling branch adds the hot-side accumulation (a slow, quadratic element) that
+#: drifts any mean value. The hysteresis is set per element from the measured static gain.
+DEFAULT_RELAY = dict(u0=-45.0, amplitude=30.0, bias=10.0, alpha=0.5, precondition=300.0,
+                     t_max=600.0, hysteresis_fraction=0.12)
+
+
+@dataclass
+class PlatformElement:
+    """A board element: the relay results plus the operating-point step that gave K."""
+
+    output: int
+    input: int
+    success: bool
+    message: str
+    model: object = None
+    experiments: list = field(default_factory=list)
+    static_gain: float = float("nan")
+    shen_gain: float = float("nan")
+    hysteresis: float = float("nan")
+
+
+def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0, alpha=0.5,
+                     precondition=300.0, t_max=600.0, hysteresis_fraction=0.12, baseline=2.0):
+    """One element on the board: K from the step to the operating point, then a biased relay,
+    a relay with hysteresis and the FO-integrator relay around it, and the FOPDT of eqs.
+    3.71-3.72 / 3.68 (section 3.3.3).
+
+    The plate starts at rest (outputs off). ``baseline`` s at u = 0, then ``precondition`` s at
+    ``u0``: ``K = (y(u0) - y(0)) / u0`` from the last tenth of it (the steady-state step response).
+    Shen's ratio of the biased relay (eq. 3.69) is reported next to it: around a process that
+    the relay holds at its reference with a short delay, mean(u) over a cycle is close to zero
+    and the ratio is ill-conditioned, so the step's K is the one used.
+    """
+    from ..identify import Relay, fopdt_from_relays, relay_experiment
+
+    n0 = max(int(round(baseline / source.dt)), 2)
+    y0 = float(np.mean([source.step(0.0) for _ in range(n0)]))
+    n1 = max(int(round(precondition / source.dt)), 10)
+    ys = np.array([source.step(u0) for _ in range(n1)])
+    K = (float(np.mean(ys[-max(n1 // 10, 1):])) - y0) / u0
+    eps = float(np.clip(hysteresis_fraction * abs(K) * amplitude, 0.04, 1.0))
+    runs = [Relay("biased", amplitude=amplitude, bias=bias, hysteresis=eps),
+            Relay("hysteresis", amplitude=amplitude, hysteresis=eps),
+            Relay("fo_integrator", amplitude=amplitude, alpha=alpha, hysteresis=eps)]
+    experiments = []
+    for relay in runs:
+        r = relay_experiment(source, relay, u0=u0, sign="auto", t_max=t_max)
+        experiments.append(r)
+        if not r.success:
+            return PlatformElement(output, input, False, f"{relay.kind} relay: {r.message}", None,
+                                   experiments, K, float("nan"), eps)
+    fit = fopdt_from_relays(*experiments, K=K)
+    shen = float(experiments[0].dc_gain)
+    msg = (f"{fit.message}; K {K:.4g} from the step to u0 = {u0:g} (Shen's ratio {shen:.3g}); "
+           f"hysteresis {eps:.3g} degC")
+    return PlatformElement(output, input, bool(fit.success), msg, fit.model,
+                           experiments + [fit], K, shen, eps)
 
 
 @dataclass
@@ -40,10 +96,12 @@ class WorkflowResult:
     device_seconds: float = 0.0
 
 
-def true_elements(true_model, outputs, inputs, direction="cooling"):
-    """The emulator's linear element models as a TfMatrix (None if they cannot be read).
+def true_elements(true_model, outputs, inputs, direction="heating"):
+    """The emulator's linear element models (one input direction) as a TfMatrix, or None.
 
-    ``true_model`` is the dict of ``PeltierEmulator.true_model()``.
+    ``true_model`` is the dict of ``PeltierEmulator.true_model()``: zone elements per direction
+    and the sensors' zone mix; a sensor is mapped to the zone it sees alone (sensors 0 and 3 sit
+    on the two Peltiers). None when a sensor sees a mix of zones or the dict has another shape.
     """
     from ..lti import Fotf
     from ..mimo import TfMatrix
@@ -51,19 +109,41 @@ def true_elements(true_model, outputs, inputs, direction="cooling"):
     if not true_model:
         return None
     try:
-        table = true_model[direction] if direction in true_model else true_model
+        table = true_model[direction]
+        mix = true_model["sensor_mix"]
         rows = []
-        for i in outputs:
+        for k in outputs:
+            weights = [float(w) for w in mix[k]]
+            if sorted(weights) != [0.0, 1.0]:
+                return None
+            zone = weights.index(1.0)
             row = []
             for j in inputs:
-                e = table[i][j] if not isinstance(table, dict) else table[(i, j)]
+                e = table[zone][j]
                 K, T, a = float(e["gain"]), float(e["time_constant"]), float(e["alpha"])
-                row.append(Fotf([K], [0.0], [T, 1.0], [a, 0.0], delay=float(e.get("delay", 0.0))))
+                row.append(Fotf([K], [0.0], [T, 1.0], [a, 0.0]))
             rows.append(row)
         return TfMatrix(rows, inputs=[f"u{j + 1}" for j in inputs],
-                        outputs=[f"y{i}" for i in outputs])
+                        outputs=[f"y{k}" for k in outputs])
     except (KeyError, IndexError, TypeError, ValueError):
         return None
+
+
+def _points_rows(ident, truth):
+    rows = []
+    for a, r in enumerate(ident.elements):
+        for b, e in enumerate(r):
+            for x in e.experiments[:3]:
+                if not getattr(x, "success", False) or x.relay.kind == "biased":
+                    continue
+                g = x.G
+                row = [f"y{e.output} <- u{e.input + 1}", x.relay.kind, x.omega, abs(g),
+                       float(np.degrees(np.angle(g)))]
+                if truth is not None:
+                    gt = truth[a, b](1j * x.omega)
+                    row += [abs(gt), float(np.degrees(np.angle(gt)))]
+                rows.append(row)
+    return rows
 
 
 def _plt():
@@ -155,7 +235,7 @@ def _params_rows(ident, truth):
 
 
 def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
-                      ambient_duration=30.0, settle=60.0, relay=None, progress=None,
+                      ambient_duration=30.0, settle=200.0, relay=None, progress=None,
                       title="fracpp: section-7.1 identification workflow on the Peltier platform"):
     """Run the section-7.1 workflow on a connected board/emulator and write the report.
 
@@ -203,17 +283,28 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
 
     opts = dict(DEFAULT_RELAY if relay is None else relay)
     say("relay identification")
-    ident = identify_mimo(board, inputs=list(inputs), outputs=list(outputs), dt=period,
-                          settle=settle, out=records,
-                          progress=lambda d, n, txt: say(f"element {d + 1}/{n}: {txt}"), **opts)
-    truth = true_elements(board.true_model(), outputs, inputs)
+
+    def element(source, i, j):
+        return platform_element(source, i, j, **opts)
+
+    ident = identify_mimo(board, experiment=element, inputs=list(inputs), outputs=list(outputs),
+                          dt=period, settle=settle, out=records,
+                          progress=lambda d, n, txt: say(f"element {min(d + 1, n)}/{n}: {txt}"))
+    truth = true_elements(board.true_model(), outputs, inputs, direction="heating")
     rep.h2("2. Relay tests and FOPDT models of the elements")
-    rep.p("Each element y_i <- u_j: a biased relay for the static gain K (eq. 3.69), a relay and "
-          "the FO-integrator relay for two frequency points, T and alpha from eqs. 3.71-3.72 "
-          f"and L from eq. 3.68. Relay settings: {opts}; sample period {period:g} s. "
-          + ident.message)
+    rep.p("Each element y_i <- u_j, from rest: the step to the operating point u0 gives the "
+          "static gain K; a biased relay (Shen's ratio, eq. 3.69, reported beside it), a relay "
+          "with hysteresis and the FO-integrator relay 1/s^alpha give two frequency points (exact "
+          "first harmonics over whole periods); T and alpha from eqs. 3.71-3.72 and L from eq. "
+          f"3.68. Settings: {opts}; sample period {period:g} s. The true elements are the "
+          "emulator's heating-branch models (eq. 5.14, true_model()['heating']); the sensor's "
+          "filter and read latency appear in the identified L. " + ident.message)
     rep.table(["element", "K", "K true", "T", "T true", "alpha", "alpha true", "L", "L true",
                "status"], _params_rows(ident, truth))
+    rep.p("Measured frequency points (exact first harmonics) next to the true element there; "
+          "the phase difference is the sensor filter and latency (0.2 s, 0.05 s) and sampling.")
+    rep.table(["element", "relay", "omega (rad/s)", "|G|", "arg G (deg)", "|G| true",
+               "arg G true (deg)"], _points_rows(ident, truth))
     for row in ident.elements:
         for e in row:
             if e.source is not None and hasattr(e.source, "data"):

@@ -183,6 +183,13 @@ def _step(args):
     return 0 if r.success else 1
 
 
+def _held(args, u, n):
+    rows = np.zeros((max(n, 1), 2))
+    rows[:, args.input - 1] = u
+    rows[:, 2 - args.input] = args.hold
+    return rows
+
+
 def _relay(args):
     from . import lab
     from .identify import Relay
@@ -194,14 +201,21 @@ def _relay(args):
         kw["alpha"] = args.alpha
     relay = Relay(args.kind, **kw)
     with _connect(args) as board:
+        if args.precondition > 0:
+            lab.run_open_loop(board, _held(args, args.u0, int(round(args.precondition / args.period))),
+                              args.period, name="precondition", out=args.out,
+                              progress=Progress("precondition"))
         r = lab.relay_test(board, relay, input=args.input - 1, output=args.output,
-                           period=args.period, hold=args.hold, out=args.out,
-                           time_limit=args.time_limit)
+                           period=args.period, hold=args.hold, out=args.out, u0=args.u0,
+                           sign="auto", t_max=args.time_limit)
     _print_result(r)
     res = r.details["relay"]
-    for name in ("omega", "period", "amplitude", "gain"):
-        if hasattr(res, name):
-            print(f"  {name}: {getattr(res, name)}")
+    if res.success:
+        print(f"  period {res.period:.4g} s, omega {res.omega:.4g} rad/s, output amplitude "
+              f"{res.amplitude:.4g} degC, {res.n_periods} periods")
+        print(f"  G(j omega) = {abs(res.G):.5g} degC/count at {np.degrees(res.phase):.2f} deg "
+              f"(describing function: {abs(res.df_estimate):.5g} at "
+              f"{np.degrees(np.angle(res.df_estimate)):.2f} deg); Shen's ratio {res.dc_gain:.4g}")
     if args.out and r.time.size:
         print(f"figure: {r.save_png(f'{args.out}/{r.name}.png')}")
     return 0 if r.success else 1
@@ -244,16 +258,20 @@ def main(argv: list[str] | None = None) -> int:
     s.add_argument("--out", default=None, help="folder for the CSV record and PNG")
     r = lsub.add_parser("relay", help="relay-feedback test on one channel")
     _add_connection(r)
-    r.add_argument("--kind", default="ideal",
+    r.add_argument("--kind", default="hysteresis",
                    help="relay kind (ideal, biased, fo_integrator, ...; see fracpp.identify.Relay)")
     r.add_argument("--input", type=int, choices=(1, 2), default=1)
     r.add_argument("--output", type=int, choices=(0, 1, 2, 3), default=0, help="sensor")
-    r.add_argument("--amplitude", type=float, default=80.0, help="relay amplitude (counts)")
-    r.add_argument("--bias", type=float, default=40.0, help="bias of the biased relay")
-    r.add_argument("--hysteresis", type=float, default=0.05, help="degC")
-    r.add_argument("--alpha", type=float, default=0.5, help="order of the FO integrator")
+    r.add_argument("--amplitude", type=float, default=30.0, help="relay amplitude (counts)")
+    r.add_argument("--bias", type=float, default=10.0, help="bias of the biased relay")
+    r.add_argument("--hysteresis", type=float, default=0.5, help="degC")
+    r.add_argument("--alpha", type=float, default=1.2, help="order of the FO integrator")
     r.add_argument("--period", type=float, default=0.5)
     r.add_argument("--hold", type=float, default=0.0)
+    r.add_argument("--u0", type=float, default=-45.0,
+                   help="input operating point (default -45: the linear heating branch)")
+    r.add_argument("--precondition", type=float, default=0.0,
+                   help="device seconds at u0 before the relay starts")
     r.add_argument("--time-limit", type=float, default=600.0, help="device seconds")
     r.add_argument("--out", default=None)
 

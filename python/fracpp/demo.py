@@ -148,8 +148,10 @@ def run_lab_demo(out, speed=None, quick=False):
     from .lab.workflow import DEFAULT_RELAY
 
     kw = dict(inputs=(0,), outputs=(0,), ambient_duration=10.0, settle=0.0,
-              relay=dict(DEFAULT_RELAY, precondition=100.0, t_max=300.0)) if quick else {}
-    with connect("emulator", speed=speed, in_process=True, seed=1) as board:
+              relay=dict(DEFAULT_RELAY, precondition=100.0)) if quick else {}
+    # generous link timeouts: on a loaded machine the emulator thread can be late to answer
+    with connect("emulator", speed=speed, in_process=True, seed=1, timeout=0.2,
+                 retries=5) as board:
         res = platform_workflow(board, out, progress=lambda text: print(f"  {text}", flush=True),
                                 **kw)
     print(f"  {'ok' if res.success else 'INCOMPLETE'}: {res.message}")

@@ -469,3 +469,23 @@ def test_experiment_result_plot_renders(tmp_path):
     assert png.stat().st_size > 5000
     t, y = r
     assert y.shape == (t.size, 4)
+
+
+def test_ambient_check_leaves_flagged_readings_out():
+    board, client, _ = fake_board(speed=50.0)
+    real = client.sample
+    calls = []
+
+    def first_unread():  # sensor 3 not read yet in the first sample after boot: raw 0
+        s = real()
+        calls.append(1)
+        if len(calls) == 1:
+            s.object_c[3] = -273.15
+            s.sensor_flags = (1, 1, 1, 0)
+        return s
+
+    client.sample = first_unread
+    r = ex.ambient_check(board, duration=30.0, period=0.5)
+    assert r.success, r.message
+    assert r.details["mean_c"] == pytest.approx(np.full(4, 22.0))
+    assert "1 flagged" in r.message

@@ -2,7 +2,6 @@
 subprocess emulator behind connect("emulator"), the context manager's safety checked on the
 emulator's own state, an interlock trip as a typed exception with the data on disk, a step test
 and a relay test through the serial protocol, and the CLI."""
-import math
 import time
 
 import numpy as np
@@ -39,7 +38,11 @@ def test_connect_emulator_subprocess_handshake_and_termination():
     with board:
         assert board.info["firmware"] == "1.0.0"
         assert board.info["protocol_version"] == 1
-        s = board.sample()
+        for _ in range(200):  # right after boot a sensor may not have been read yet
+            s = board.sample()
+            if all(int(f) & 1 for f in s.sensor_flags):
+                break
+        assert all(int(f) & 1 for f in s.sensor_flags)
         assert len(s.object_c) == 4 and np.all(np.abs(np.asarray(s.object_c) - 22.0) < 3.0)
         proc = board.emulator.proc
         assert proc.poll() is None
@@ -130,3 +133,13 @@ def test_cli_diagnose_and_step_against_the_emulator(tmp_path, capsys):
                             "10", "--pre", "2", "--out", str(tmp_path)]) == 0
     assert len(list(tmp_path.glob("step_u1-*.csv"))) == 1
     assert len(list(tmp_path.glob("step_u1-*.png"))) == 1
+
+
+def test_cli_relay_through_the_emulator(tmp_path, capsys):
+    assert fracpp.cli.main(["lab", "relay", "--port", "emulator", "--speed", "60", "--kind",
+                            "fo_integrator", "--alpha", "1.2", "--precondition", "60",
+                            "--time-limit", "600", "--out", str(tmp_path)]) == 0
+    text = capsys.readouterr().out
+    assert "relay_u1_y0: ok: sustained oscillation" in text and "G(j omega)" in text
+    assert len(list(tmp_path.glob("relay_u1_y0-*.csv"))) == 1
+    assert len(list(tmp_path.glob("precondition-*.csv"))) == 1

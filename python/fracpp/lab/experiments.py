@@ -167,23 +167,33 @@ def ambient_check(board, duration=30.0, period=0.5, drift_tolerance=0.2, out=Non
                                               out=out, arm=False, progress=progress,
                                               duration=duration, drift_tolerance=drift_tolerance)
     t, cmd, applied, y = _arrays(samples, cmd)
-    A = np.column_stack([np.ones_like(t), t / 60.0])
-    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
-    resid = y - A @ coef
-    drift = coef[1]
-    noise = resid.std(axis=0)
-    # standard error of the least-squares slope: a drift counts only when it exceeds the
-    # tolerance by three of them (a short check on noisy sensors cannot tell more)
-    dof = max(t.size - 2, 1)
-    sxx = float(np.sum((t / 60.0 - np.mean(t / 60.0)) ** 2))
-    se = np.sqrt(np.sum(resid**2, axis=0) / dof / sxx) if sxx > 0 else np.full(4, np.inf)
+    # Samples whose sensor flag lacks "ok" (no reading yet, a failed read, stale) are left out
+    # of that sensor's statistics; more than 5 % of them fails the check.
+    good = np.array([[int(s.sensor_flags[i]) & 1 == 1 for i in range(4)] for s in samples])
+    mean = np.full(4, np.nan)
+    drift = np.full(4, np.nan)
+    se = np.full(4, np.inf)
+    noise = np.full(4, np.nan)
+    for i in range(4):
+        ti, yi = t[good[:, i]] / 60.0, y[good[:, i], i]
+        if ti.size < 3:
+            continue
+        A = np.column_stack([np.ones_like(ti), ti])
+        coef, *_ = np.linalg.lstsq(A, yi, rcond=None)
+        resid = yi - A @ coef
+        mean[i], drift[i], noise[i] = yi.mean(), coef[1], resid.std()
+        # standard error of the least-squares slope: a drift counts only when it exceeds the
+        # tolerance by three of them (a short check on noisy sensors cannot tell more)
+        sxx = float(np.sum((ti - ti.mean()) ** 2))
+        se[i] = np.sqrt(np.sum(resid**2) / (ti.size - 2) / sxx) if sxx > 0 else np.inf
     amb = np.array([np.asarray(s.ambient_c, dtype=float) for s in samples]).mean(axis=0)
-    flags_bad = [i for i in range(4) if any(int(s.sensor_flags[i]) != 1 for s in samples)]
+    flags_bad = [i for i in range(4) if np.mean(~good[:, i]) > 0.05 or not np.isfinite(drift[i])]
     drifting = [i for i in range(4) if abs(drift[i]) > drift_tolerance + 3 * se[i]]
-    ok = not drifting and not flags_bad and np.all(np.isfinite(y))
+    ok = not drifting and not flags_bad
     if ok:
         msg = (f"steady: drift at most {np.max(np.abs(drift)):.3f} degC/min "
-               f"(tolerance {drift_tolerance:g}), noise {np.max(noise):.3f} degC")
+               f"(tolerance {drift_tolerance:g}), noise {np.max(noise):.3f} degC, "
+               f"{int(np.sum(~good))} flagged readings left out")
     else:
         parts = []
         if drifting:
@@ -191,10 +201,11 @@ def ambient_check(board, duration=30.0, period=0.5, drift_tolerance=0.2, out=Non
                                                 for i in drifting)
                          + f" drift more than {drift_tolerance:g} degC/min")
         if flags_bad:
-            parts.append(f"sensors {flags_bad} reported read errors or stale data")
+            parts.append(f"sensors {flags_bad} reported read errors or stale data in more than "
+                         "5 % of the samples")
         msg = "not steady: " + "; ".join(parts)
     return ExperimentResult("ambient", bool(ok), msg, t, cmd, applied, y, path, stats,
-                            {"mean_c": y.mean(axis=0), "drift_c_per_min": drift, "drift_se": se,
+                            {"mean_c": mean, "drift_c_per_min": drift, "drift_se": se,
                              "noise_c": noise,
                              "ambient_c": amb})
 

@@ -24,8 +24,8 @@ __all__ = ["WorkflowResult", "platform_workflow", "true_elements", "DEFAULT_RELA
 #: every relay level stay in the heating branch (u <= 0, eq. 5.14), where the emulated plate is
 #: linear: the cooling branch adds the hot-side accumulation (a slow, quadratic element) that
 #: drifts any mean value. The hysteresis is set per element from the measured static gain.
-DEFAULT_RELAY = dict(u0=-45.0, amplitude=30.0, bias=10.0, alpha=0.5, precondition=300.0,
-                     t_max=600.0, hysteresis_fraction=0.12)
+DEFAULT_RELAY = dict(u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2, precondition=300.0,
+                     t_max=800.0, hysteresis_fraction=0.15, refine=False)
 
 
 @dataclass
@@ -43,8 +43,9 @@ class PlatformElement:
     hysteresis: float = float("nan")
 
 
-def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0, alpha=0.5,
-                     precondition=300.0, t_max=600.0, hysteresis_fraction=0.12, baseline=2.0):
+def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2,
+                     precondition=300.0, t_max=800.0, hysteresis_fraction=0.15, baseline=2.0,
+                     refine=False):
     """One element on the board: K from the step to the operating point, then a biased relay,
     a relay with hysteresis and the FO-integrator relay around it, and the FOPDT of eqs.
     3.71-3.72 / 3.68 (section 3.3.3).
@@ -53,7 +54,11 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     ``u0``: ``K = (y(u0) - y(0)) / u0`` from the last tenth of it (the steady-state step response).
     Shen's ratio of the biased relay (eq. 3.69) is reported next to it: around a process that
     the relay holds at its reference with a short delay, mean(u) over a cycle is close to zero
-    and the ratio is ill-conditioned, so the step's K is the one used.
+    and the ratio is ill-conditioned, so the step's K is the one used. With ``refine`` the
+    model is then fitted to the recorded limit cycles (K free, started from the step's K); off
+    by default: with the two relay frequencies close together it is poorly conditioned on this
+    plant. The FO-integrator relay's alpha = 1.2 puts its point at about a third of the first
+    relay's frequency.
     """
     from ..identify import Relay, fopdt_from_relays, relay_experiment
 
@@ -62,7 +67,7 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     n1 = max(int(round(precondition / source.dt)), 10)
     ys = np.array([source.step(u0) for _ in range(n1)])
     K = (float(np.mean(ys[-max(n1 // 10, 1):])) - y0) / u0
-    eps = float(np.clip(hysteresis_fraction * abs(K) * amplitude, 0.04, 1.0))
+    eps = float(np.clip(hysteresis_fraction * abs(K) * amplitude, 0.15, 1.0))
     runs = [Relay("biased", amplitude=amplitude, bias=bias, hysteresis=eps),
             Relay("hysteresis", amplitude=amplitude, hysteresis=eps),
             Relay("fo_integrator", amplitude=amplitude, alpha=alpha, hysteresis=eps)]
@@ -73,7 +78,7 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
         if not r.success:
             return PlatformElement(output, input, False, f"{relay.kind} relay: {r.message}", None,
                                    experiments, K, float("nan"), eps)
-    fit = fopdt_from_relays(*experiments, K=K)
+    fit = fopdt_from_relays(*experiments, K=K, refine=refine)
     shen = float(experiments[0].dc_gain)
     msg = (f"{fit.message}; K {K:.4g} from the step to u0 = {u0:g} (Shen's ratio {shen:.3g}); "
            f"hysteresis {eps:.3g} degC")
@@ -235,7 +240,7 @@ def _params_rows(ident, truth):
 
 
 def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
-                      ambient_duration=30.0, settle=200.0, relay=None, progress=None,
+                      ambient_duration=30.0, settle=300.0, relay=None, progress=None,
                       title="fracpp: section-7.1 identification workflow on the Peltier platform"):
     """Run the section-7.1 workflow on a connected board/emulator and write the report.
 

@@ -79,9 +79,15 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
             return PlatformElement(output, input, False, f"{relay.kind} relay: {r.message}", None,
                                    experiments, K, float("nan"), eps)
     fit = fopdt_from_relays(*experiments, K=K, refine=refine)
+    note = ""
+    if not fit.success and not refine:
+        # e.g. a slightly negative L from eq. 3.68 on a weak, noisy element: fit the recorded
+        # limit cycles instead (bounded, L >= 0), starting from the step's K
+        note = f" (direct solution failed: {fit.message}; refined on the limit cycles)"
+        fit = fopdt_from_relays(*experiments, K=K, refine=True)
     shen = float(experiments[0].dc_gain)
-    msg = (f"{fit.message}; K {K:.4g} from the step to u0 = {u0:g} (Shen's ratio {shen:.3g}); "
-           f"hysteresis {eps:.3g} degC")
+    msg = (f"{fit.message}{note}; K {K:.4g} from the step to u0 = {u0:g} (Shen's ratio "
+           f"{shen:.3g}); hysteresis {eps:.3g} degC")
     return PlatformElement(output, input, bool(fit.success), msg, fit.model,
                            experiments + [fit], K, shen, eps)
 
@@ -347,7 +353,18 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
                              "causal" if d.causal else "artificial delays (eq. 4.20)", d.message])
             except ValueError as err:
                 rows.append([method, "-", "-", str(err)])
+        if truth is not None and truth.shape == (2, 2):
+            for method in ("simplified", "inverted"):
+                try:
+                    d = decoupler(truth, method=method)
+                    rows.append([f"{method} (true elements)", "proper" if d.proper else "IMPROPER",
+                                 "causal" if d.causal else "artificial delays", d.message])
+                except ValueError as err:
+                    rows.append([f"{method} (true elements)", "-", "-", str(err)])
         rep.table(["method", "properness (eq. 4.16)", "causality", "message"], rows)
+        rep.p("Eq. 4.16 needs the relative order of -P12/P11 and -P21/P22 to be >= 0: identified "
+              "orders that differ by a few thousandths already make the decoupler improper, "
+              "where the true elements (equal orders) give a proper one.")
         if "simplified" in decs and decs["simplified"].D is not None:
             rep.code(repr(decs["simplified"].D))
     s1 = board.sample()

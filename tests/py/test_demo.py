@@ -33,8 +33,12 @@ def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
     assert res.success, res.message
     e = res.identification.elements[0][0]
     p = e.parameters
-    # K from a 100 s step of an alpha = 0.8 element: the Mittag-Leffler tail leaves it short
-    assert abs(p["K"] - true["gain"]) <= 0.15 * abs(true["gain"])
+    # K comes from the last tenth of a 100 s step to u0: the true step response there is
+    # K (1 - E_alpha(-t^alpha / T)) (Mittag-Leffler closed form), short of K by its tail
+    t = np.linspace(90.0, 100.0, 21)
+    expected = true["gain"] * np.mean(
+        1 - fracpp.mittag_leffler(-(t ** true["alpha"]) / true["time_constant"], true["alpha"]))
+    assert p["K"] == pytest.approx(expected, rel=0.04)
     assert abs(p["alpha"] - true["alpha"]) <= 0.1
     # the measured frequency points are the true element's magnitude there (the sensor filter
     # 1/(0.2 s + 1) costs under 1 % at these frequencies)

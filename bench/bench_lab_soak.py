@@ -27,9 +27,9 @@ def main(argv=None):
     ap.add_argument("--speed", type=float, default=4.0, help="emulator time factor")
     ap.add_argument("--corrupt", type=float, default=0.01, help="byte corruption probability")
     ap.add_argument("--timeout", type=float, default=None,
-                    help="client timeout per attempt, wall s (default: period / speed / 10)")
-    ap.add_argument("--retries", type=int, default=7,
-                    help="resends after the first attempt (default 7: all within 80 %% of a period)")
+                    help="client timeout per attempt, wall s (default: period / speed / 20)")
+    ap.add_argument("--retries", type=int, default=15,
+                    help="resends after the first attempt (default 15: all within 80 %% of a period)")
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--json", default=None, help="also write the figures to this file")
     args = ap.parse_args(argv)
@@ -38,7 +38,7 @@ def main(argv=None):
 
     period = 1.0 / args.rate
     ticks = int(round(args.minutes * 60.0 / period))
-    timeout = args.timeout or period / args.speed / 10.0
+    timeout = args.timeout or period / args.speed / 20.0
     emu = lab.PeltierEmulator(speed=args.speed, seed=args.seed,
                               faults={"byte_corrupt": args.corrupt})
     path = emu.start()
@@ -76,7 +76,8 @@ def main(argv=None):
                     bad.append(f"applied {tuple(s.applied)} != commanded {tuple(board._u(*u))}")
                 if prev_time is not None and int(s.device_time_ms) < prev_time:
                     bad.append(f"device time went back {prev_time} -> {s.device_time_ms}")
-                if np.any(y < -70) or np.any(y > 380):
+                ok = np.array([int(f) & 1 for f in s.sensor_flags], dtype=bool)
+                if np.any((y[ok] < -70) | (y[ok] > 380)):  # flagged readings are not claims
                     bad.append(f"temperature out of the MLX90614 range: {y}")
                 if bad:
                     undetected += 1

@@ -143,3 +143,8 @@ def test_cli_relay_through_the_emulator(tmp_path, capsys):
     assert "relay_u1_y0: ok: sustained oscillation" in text and "G(j omega)" in text
     assert len(list(tmp_path.glob("relay_u1_y0-*.csv"))) == 1
     assert len(list(tmp_path.glob("precondition-*.csv"))) == 1
+
+
+def test_cli_lab_emulator_passes_its_options_through(capfd):
+    assert fracpp.cli.main(["lab", "emulator", "--help"]) == 0
+    assert "--fault" in capfd.readouterr().out

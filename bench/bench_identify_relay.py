@@ -59,9 +59,12 @@ def table51():
         df = fracpp.identify.fopdt_from_points(12.8, [r.omega], [r.df_estimate], alpha=1)
         print(f"{rel.kind:<14}{r.period:8.3f}{me:11.2e}{pe:10.2e}d{pct(f.T, 16.7):9.3f}{pct(f.L, 1.0):9.3f}"
               f"{pct(df.T, 16.7):11.2f}{DISS_T_ERR[rel.kind]:9.2f}{sec:8.3f}")
-    rb, _ = timed(G1, Relay("biased", bias=0.2), dt=0.01, settle_periods=30)
+    rb, _ = timed(G1, Relay("biased", bias=0.2), dt=0.002, settle_periods=30, min_periods=6)
+    f0 = fopdt_from_relays(res + [rb], alpha=1)
+    print(f"Shen K (biased relay, dt 0.002) = {rb.dc_gain:.5f} ({pct(rb.dc_gain, 12.8):+.4f} %); with it, all points: "
+          f"T {pct(f0.T, 16.7):+.3f} %, L {pct(f0.L, 1.0):+.3f} %")
     f = fopdt_from_relays(res + [rb], alpha=1, refine=True)
-    print(f"Shen K = {rb.dc_gain:.4f} ({pct(rb.dc_gain, 12.8):+.2f} %); refined: K {pct(f.K, 12.8):+.3f} %, "
+    print(f"refined: K {pct(f.K, 12.8):+.3f} %, "
           f"T {pct(f.T, 16.7):+.3f} %, L {pct(f.L, 1.0):+.3f} % ({f.evaluations} evaluations)")
 
 
@@ -92,12 +95,16 @@ def table53():
     for noise in (0.0, 0.007):
         eps = 0.05 if noise else 0.0
         res = [relay_experiment(G05, r, dt=0.002, noise=noise, seed=3, min_periods=6) for r in fo_relays(eps)]
+        fo15 = relay_experiment(G05, Relay("fo_integrator", alpha=1.5, hysteresis=eps), dt=0.01, noise=noise,
+                                seed=4, t_max=5000)
         f0 = fopdt_from_relays(res[:2], K=12.8)
         f1 = fopdt_from_relays(res)
         t0 = time.perf_counter()
         f2 = fopdt_from_relays(res, refine=True)
         sec = time.perf_counter() - t0
-        for name, f in (("two points, true K", f0), ("Shen K + two points", f1), ("refined", f2)):
+        f3 = fopdt_from_relays(res + [fo15], refine=True)
+        for name, f in (("two points, true K", f0), ("Shen K + two points", f1), ("refined", f2),
+                        ("refined + FO relay 1.5", f3)):
             print(f"noise {noise:5.3f} {name:<22} K {pct(f.K, 12.8):+8.3f}  T {pct(f.T, 16.7):+8.3f}  "
                   f"alpha {pct(f.alpha, 0.5):+8.3f}  L {pct(f.L, 1.0):+8.3f}")
         print(f"   refinement {sec * 1e3:.1f} ms, {f2.evaluations} evaluations")

@@ -190,6 +190,14 @@ TEST(PeltierClient, HandshakeArmAndSetAndRead) {
   EXPECT_EQ(h.board_id, 0x454D5531u);
   EXPECT_EQ(h.sensor_address[0], 0x5A);
   first_full_sample(client);
+  // Outputs need arming: the device's status comes back typed.
+  try {
+    client.set_out(10, 0, 1000);
+    ADD_FAILURE() << "set_out accepted while disarmed";
+  } catch (const StatusError& e) {
+    EXPECT_EQ(e.status(), Status::not_armed);
+  }
+  EXPECT_THROW(client.set_out(256, 0, 1000), std::invalid_argument);
   client.arm();
   const SampleFrame s = client.set_and_read(60, -40, 2000);
   EXPECT_TRUE(s.sample.state_bits & state_armed);
@@ -335,4 +343,60 @@ TEST(PeltierClient, RecoversAfterADeviceReset) {
   const SampleFrame s = client.set_and_read(10, 10, 1000);
   EXPECT_TRUE(s.sample.state_bits & state_armed);
   EXPECT_EQ(emu.status().resets, 1u);
+}
+
+TEST(PeltierClient, StuckSensorFreezesWhileThePlateHeats) {
+  EmulatorOptions o = quiet(10.0);
+  o.faults.stuck_sensor = 1;
+  o.faults.stuck_at_s = 0.0;
+  Emulator emu(o);
+  const std::string path = emu.start();
+  Client client(path, patient());
+  const SampleFrame before = first_full_sample(client);
+  client.arm();
+  // Full heating on both modules for 3 s of device time (eq. 5.14: 0.16 K per count at rest).
+  SampleFrame s = client.set_and_read(-255, -255, 1000);
+  while (s.sample.device_time_ms < before.sample.device_time_ms + 3000) s = client.set_and_read(-255, -255, 1000);
+  client.disarm();
+  EXPECT_EQ(s.sample.object_raw[1], before.sample.object_raw[1]);
+  EXPECT_TRUE(s.sample.sensor_flags[1] & sensor_ok);  // stuck, not failing: only plausibility tells
+  EXPECT_GT(raw_to_celsius(s.sample.object_raw[0]), raw_to_celsius(before.sample.object_raw[0]) + 2.0);
+  EXPECT_GT(raw_to_celsius(s.sample.object_raw[3]), raw_to_celsius(before.sample.object_raw[3]) + 2.0);
+}
+
+TEST(PeltierClient, ALostDeviceIsAnErrorNotAHang) {
+  Emulator emu(quiet());
+  const std::string path = emu.start();
+  ClientOptions c = patient();
+  c.timeout = 0.02;
+  c.retries = 2;
+  Client client(path, c);
+  client.sample();
+  emu.stop();  // the master end closes: the line is gone
+  EXPECT_THROW(client.sample(), PeltierError);
+}
+
+TEST(PeltierClient, LostStreamFramesAreCountedFromTheDeviceCounter) {
+  EmulatorOptions o = quiet(5.0);
+  o.seed = 9;
+  o.faults.byte_corrupt = 0.01;
+  Emulator emu(o);
+  const std::string path = emu.start();
+  Client client(path, patient());
+  client.stream(10);
+  SampleFrame first{}, s{};
+  ASSERT_TRUE(client.next_stream_sample(2.0, &first));
+  const uint64_t lost0 = client.stats().unsolicited_lost;
+  uint64_t received = 1;
+  s = first;
+  while (s.sample.device_time_ms < first.sample.device_time_ms + 3000) {
+    ASSERT_TRUE(client.next_stream_sample(2.0, &s));
+    ++received;
+  }
+  client.stream(0);
+  const uint64_t lost = client.stats().unsolicited_lost - lost0;
+  // Device-paced every 10 ms: the device time spanned says how many were sent.
+  const uint64_t sent = (s.sample.device_time_ms - first.sample.device_time_ms) / 10 + 1;
+  EXPECT_GT(lost, 0u);
+  EXPECT_EQ(received + lost, sent);
 }

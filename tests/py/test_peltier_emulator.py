@@ -6,6 +6,7 @@ import selectors
 import subprocess
 import sys
 import sysconfig
+import threading
 import time
 
 import numpy as np
@@ -111,6 +112,12 @@ def test_hello_arm_set_and_read_stream(emulator):
         np.testing.assert_allclose(s0.object_c, np.array(s0.object_raw) * 0.02 - 273.15, atol=1e-9)
         assert s0.object_c.shape == (4,) and s0.ambient_c.shape == (4,)
         assert not s0.armed
+        with pytest.raises(PeltierStatusError) as info:
+            c.set_out(10, 0, 1000)  # not armed
+        assert info.value.status == 3
+        with pytest.raises(PeltierStatusError) as info:
+            c.set_out(0, 0, h["config"]["lease_min_ms"] - 1)  # lease below the device's bound
+        assert info.value.status == 2
         c.arm()
         s = c.set_and_read(50, -50, 1000)
         assert s.armed and not s.lease_expired
@@ -131,6 +138,7 @@ def test_hello_arm_set_and_read_stream(emulator):
         # Device-paced: the device clock says 20 ms apart.
         assert np.median(np.diff(times)) == pytest.approx(20, abs=1)
         st = c.stats()
+        assert st["stream_samples"] >= 10 and st["unsolicited_lost"] == 0
         assert st["frames_sent"] > 0 and st["frames_received"] >= st["frames_sent"]
         assert sum(st["latency_histogram"]["counts"]) == st["round_trips"]
         assert len(st["latency_histogram"]["edges_ms"]) == len(st["latency_histogram"]["counts"]) + 1
@@ -139,6 +147,13 @@ def test_hello_arm_set_and_read_stream(emulator):
         assert applied["output_limit"] == 100
     with pytest.raises(PeltierError, match="closed"):
         c.sample()
+
+
+def test_command_exits_cleanly_on_sigterm():
+    e = EmulatorProcess()
+    e.proc.terminate()
+    assert e.proc.wait(timeout=20) == 0
+    e.stop()
 
 
 def test_exclusive_open(emulator):
@@ -226,6 +241,24 @@ def test_in_process_emulator():
             assert emu.applied == (40, 0)
             assert emu.armed and emu.fault_bits == 0
             assert emu.device_time_ms > 0
+            # Two Python threads sharing the client take turns (the GIL is released in calls).
+            errors = []
+
+            def poll():
+                try:
+                    for _ in range(200):
+                        c.sample()
+                except Exception as exc:  # noqa: BLE001
+                    errors.append(exc)
+
+            before = c.stats()["round_trips"]
+            threads = [threading.Thread(target=poll) for _ in range(2)]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join(timeout=60)
+            assert not errors
+            assert c.stats()["round_trips"] >= before + 400
     finally:
         emu.stop()
     assert not emu.running

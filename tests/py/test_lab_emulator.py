@@ -148,3 +148,12 @@ def test_cli_relay_through_the_emulator(tmp_path, capsys):
 def test_cli_lab_emulator_passes_its_options_through(capfd):
     assert fracpp.cli.main(["lab", "emulator", "--help"]) == 0
     assert "--fault" in capfd.readouterr().out
+
+
+def test_metadata_names_the_emulator():
+    with lab.connect("emulator", speed=SPEED, in_process=True, seed=4) as board:
+        assert board.metadata()["emulator"].startswith("PeltierEmulator(speed=20")
+        assert board.true_model()["heating"][0][0]["gain"] < 0
+    with lab.connect("emulator", speed=SPEED) as board:
+        assert "fracpp.lab.emulator --speed 20.0" in board.metadata()["emulator"]
+        assert board.true_model() is None

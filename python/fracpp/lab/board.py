@@ -366,8 +366,12 @@ class Board:
                 "board_id": info.get("board_id"), "sensor_address": info.get("sensor_address"),
                 "config": info.get("config"), "reset_cause": info.get("reset_cause"),
                 "port": self.port, "speed": self.speed,
-                "emulator": None if self.emulator is None else " ".join(self.emulator.command),
+                "emulator": None if self.emulator is None else self._emulator_text(),
                 "experiment": experiment}
+
+    def _emulator_text(self):
+        cmd = self.emulator.command
+        return cmd if isinstance(cmd, str) else " ".join(cmd)
 
     def historian(self, folder, name, **experiment):
         """A :class:`Historian` under ``folder`` whose header carries :meth:`metadata`."""

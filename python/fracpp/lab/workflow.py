@@ -23,7 +23,9 @@ __all__ = ["WorkflowResult", "platform_workflow", "true_elements", "DEFAULT_RELA
 #: Relay settings on the Peltier platform (PWM counts, device s). The operating point u0 and
 #: every relay level stay in the heating branch (u <= 0, eq. 5.14), where the emulated plate is
 #: linear: the cooling branch adds the hot-side accumulation (a slow, quadratic element) that
-#: drifts any mean value. The hysteresis is set per element from the measured static gain.
+#: drifts any mean value. The hysteresis is set per element from the measured static gain, at
+#: least 0.25 degC so that the oscillation clears the limit-cycle analysis's 6-sigma noise floor
+#: (sensor noise 0.03 degC).
 DEFAULT_RELAY = dict(u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2, precondition=300.0,
                      t_max=800.0, hysteresis_fraction=0.15, refine=False)
 
@@ -67,7 +69,7 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     n1 = max(int(round(precondition / source.dt)), 10)
     ys = np.array([source.step(u0) for _ in range(n1)])
     K = (float(np.mean(ys[-max(n1 // 10, 1):])) - y0) / u0
-    eps = float(np.clip(hysteresis_fraction * abs(K) * amplitude, 0.15, 1.0))
+    eps = float(np.clip(hysteresis_fraction * abs(K) * amplitude, 0.25, 1.0))
     runs = [Relay("biased", amplitude=amplitude, bias=bias, hysteresis=eps),
             Relay("hysteresis", amplitude=amplitude, hysteresis=eps),
             Relay("fo_integrator", amplitude=amplitude, alpha=alpha, hysteresis=eps)]

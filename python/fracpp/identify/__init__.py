@@ -11,4 +11,8 @@ from .fit import *  # noqa: F401,F403
 from .nonlinear import *  # noqa: F401,F403
 from .inputs import *  # noqa: F401,F403
 
-__all__ = _relay.__all__ + _fopdt.__all__ + fit.__all__ + nonlinear.__all__ + inputs.__all__
+# MIMO identification element by element, with the RGA for pairing.
+from .mimo import ElementIdentification, MimoIdentification, identify_mimo
+
+__all__ = (_relay.__all__ + _fopdt.__all__ + fit.__all__ + nonlinear.__all__ + inputs.__all__
+           + ["ElementIdentification", "MimoIdentification", "identify_mimo"])

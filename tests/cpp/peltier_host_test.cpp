@@ -393,8 +393,10 @@ TEST(PeltierClient, LostStreamFramesAreCountedFromTheDeviceCounter) {
     ASSERT_TRUE(client.next_stream_sample(2.0, &s));
     ++received;
   }
-  client.stream(0);
+  // Gaps are counted when the next frame arrives: read the count before stopping the stream,
+  // whose reply wait would process frames after s (and count losses beyond the span).
   const uint64_t lost = client.stats().unsolicited_lost - lost0;
+  client.stream(0);
   // Device-paced every 10 ms: the device time spanned says how many were sent.
   const uint64_t sent = (s.sample.device_time_ms - first.sample.device_time_ms) / 10 + 1;
   EXPECT_GT(lost, 0u);

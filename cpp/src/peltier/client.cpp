@@ -360,13 +360,20 @@ void Client::clear_fault() {
   last_fault_bits_ = 0;
 }
 
-void Client::set_out(int u1, int u2, int lease_ms) {
+namespace {
+// The SetOut payload of SET_OUT and SET_AND_READ, validated.
+std::size_t outputs_payload(int u1, int u2, int lease_ms, uint8_t* buf, std::size_t capacity) {
   require_output(u1, "u1");
   require_output(u2, "u2");
   require_lease(lease_ms);
-  uint8_t buf[kMaxPayload];
   const SetOut v{static_cast<int16_t>(u1), static_cast<int16_t>(u2), static_cast<uint16_t>(lease_ms)};
-  const std::size_t n = pack_set_out(v, buf, sizeof buf);
+  return pack_set_out(v, buf, capacity);
+}
+}  // namespace
+
+void Client::set_out(int u1, int u2, int lease_ms) {
+  uint8_t buf[kMaxPayload];
+  const std::size_t n = outputs_payload(u1, u2, lease_ms, buf, sizeof buf);
   request(MsgType::set_out, buf, n, true);
 }
 
@@ -381,12 +388,8 @@ SampleFrame Client::parse_sample(const Frame& f, MsgType type) {
 }
 
 SampleFrame Client::set_and_read(int u1, int u2, int lease_ms) {
-  require_output(u1, "u1");
-  require_output(u2, "u2");
-  require_lease(lease_ms);
   uint8_t buf[kMaxPayload];
-  const SetOut v{static_cast<int16_t>(u1), static_cast<int16_t>(u2), static_cast<uint16_t>(lease_ms)};
-  const std::size_t n = pack_set_out(v, buf, sizeof buf);
+  const std::size_t n = outputs_payload(u1, u2, lease_ms, buf, sizeof buf);
   return parse_sample(request(MsgType::set_and_read, buf, n, true), MsgType::set_and_read);
 }
 

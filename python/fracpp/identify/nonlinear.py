@@ -6,19 +6,12 @@ import numpy as np
 
 from .. import _core
 from ..lti import Fotf
+from .fit import _vec
 from .inputs import gain_input
 
 __all__ = ["NonlinearGains", "nonlinear_gains", "stair_levels", "StairExperiment", "stair_experiment",
            "HammersteinModel", "HammersteinFit", "fit_hammerstein", "ChuckHeater", "chuck_heater"]
 
-
-def _vec(x, name, n=None):
-    a = np.asarray(x, dtype=float)
-    if a.ndim != 1:
-        raise ValueError(f"{name} must be 1-D, got shape {a.shape}")
-    if n is not None and a.size != n:
-        raise ValueError(f"{name} must have {n} entries, got {a.size}")
-    return np.ascontiguousarray(a)
 
 
 class NonlinearGains:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..identify.inputs import prbs
 from .loop import LoopStats
 
 __all__ = ["ExperimentResult", "run_open_loop", "ambient_check", "step_test", "stair_test",
@@ -276,24 +277,10 @@ def stair_test(board, input=0, levels=(40, 80, 120, 80, 40, 0), dwell=60.0, peri
 
 
 def prbs_sequence(nbits=7, periods=1, seed=1):
-    """A maximum-length binary sequence (+1/-1) from a Fibonacci LFSR of ``nbits`` (2..12).
-
-    Length ``(2^nbits - 1) * periods``. Taps from the standard table of primitive polynomials
-    (x^n + x^(n-1) + 1 style trinomials where they exist).
-    """
-    taps = {2: (2, 1), 3: (3, 2), 4: (4, 3), 5: (5, 3), 6: (6, 5), 7: (7, 6), 8: (8, 6, 5, 4),
-            9: (9, 5), 10: (10, 7), 11: (11, 9), 12: (12, 6, 4, 1)}
-    if nbits not in taps:
-        raise ValueError(f"nbits must be in 2..12, got {nbits}")
-    state = (int(seed) % ((1 << nbits) - 1)) + 1
-    out = []
-    for _ in range(((1 << nbits) - 1) * int(periods)):
-        bit = 0
-        for tap in taps[nbits]:
-            bit ^= (state >> (tap - 1)) & 1
-        out.append(1.0 if state & 1 else -1.0)
-        state = ((state << 1) | bit) & ((1 << nbits) - 1)
-    return np.array(out)
+    """A maximum-length binary sequence (+1/-1) of ``nbits`` (2..24): ``fracpp.identify.prbs``
+    started at another point of its period (``seed``), length ``(2^nbits - 1) * periods``."""
+    s = prbs(nbits, periods=periods)
+    return np.roll(s, -(int(seed) % ((1 << int(nbits)) - 1)))
 
 
 def prbs_test(board, input=0, amplitude=60.0, bias=0.0, bit_time=2.0, nbits=6, period=0.5,

@@ -6,21 +6,12 @@ Prints the time per call of evaluation, frequency response, margins and poles fo
 order TF (side by side with python-control) and for fractional-order TFs, and the largest
 difference from python-control on the integer-order problem.
 """
-import time
 
 import control
 import numpy as np
 
 import fracpp
-
-
-def timeit(fn, repeat=5):
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+from _timing import timeit
 
 
 def main():

@@ -11,26 +11,17 @@ when ``fracpp.step_response`` is available, decoupled_step.png and decoupled_ste
 """
 import argparse
 import pathlib
-import time
 
 import numpy as np
 
 import fracpp
+from _timing import timeit
 
 WB = [["12.8*exp(-s)/(16.7s+1)", "-18.9*exp(-3s)/(21s+1)"],
       ["6.6*exp(-7s)/(10.9s+1)", "-19.4*exp(-3s)/(14.4s+1)"]]
 EX1 = [["1.2/(2s^0.5+1)", "0.6/(3s^0.7+1)"], ["0.5/(s^0.8+1)", "1.5/(3s^0.6+1)"]]
 EX2 = [["12.8*exp(-3s)/(16.7s^0.5+1)", "-18.9*exp(-s)/(21s^0.5+1)"],
        ["6.6*exp(-s)/(10.9s^0.5+1)", "-19.4*exp(-7s)/(14.4s^0.5+1)"]]
-
-
-def timeit(fn, repeat=5):
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def main():

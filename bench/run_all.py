@@ -4,6 +4,7 @@ import runpy
 import sys
 
 here = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(here))  # the scripts' shared helpers (_timing)
 for script in sorted(here.glob("bench_*.py")):
     print(f"\n===== {script.name} =====", flush=True)
     sys.argv = [str(script)]

@@ -42,6 +42,16 @@ py::dict to_dict(FodeResult r) {
   return d;
 }
 
+py::dict to_dict(LinearFodeResult r) {
+  py::dict d;
+  d["t"] = std::move(r.t);
+  d["x"] = std::move(r.x);
+  d["y"] = std::move(r.y);
+  d["success"] = r.success;
+  d["message"] = r.message;
+  return d;
+}
+
 }  // namespace
 
 void bind_solvers(py::module_& m) {
@@ -85,13 +95,7 @@ void bind_solvers(py::module_& m) {
           py::gil_scoped_release release;
           r = solve_linear_fode(model, t0, dt, n_times, u, x0, fm);
         }
-        py::dict out;
-        out["t"] = std::move(r.t);
-        out["x"] = std::move(r.x);
-        out["y"] = std::move(r.y);
-        out["success"] = r.success;
-        out["message"] = r.message;
-        return out;
+        return to_dict(std::move(r));
       },
       py::arg("A"), py::arg("B"), py::arg("C"), py::arg("D"), py::arg("alpha"), py::arg("t0"),
       py::arg("dt"), py::arg("n_times"), py::arg("u"), py::arg("x0"), py::arg("method"));
@@ -107,13 +111,7 @@ void bind_solvers(py::module_& m) {
           py::gil_scoped_release release;
           r = linear_fode_exact(model, t, u, x0);
         }
-        py::dict out;
-        out["t"] = std::move(r.t);
-        out["x"] = std::move(r.x);
-        out["y"] = std::move(r.y);
-        out["success"] = r.success;
-        out["message"] = r.message;
-        return out;
+        return to_dict(std::move(r));
       },
       py::arg("A"), py::arg("B"), py::arg("C"), py::arg("D"), py::arg("alpha"), py::arg("t"),
       py::arg("u"), py::arg("x0"));

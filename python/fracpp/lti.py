@@ -119,7 +119,22 @@ class RootLocusData(NamedTuple):
     asymptote_angles_s: np.ndarray
 
 
-class Fotf:
+class _Evaluable:
+    """What Fotf and FotfSum share over their C++ object ``_c``: evaluation and the delay."""
+
+    def __call__(self, s):
+        """G(s) at complex points (principal branch, delay included); same shape as ``s``."""
+        a = np.asarray(s, dtype=complex)
+        out = self._c.evaluate(np.ascontiguousarray(a.reshape(-1)))
+        return out.reshape(a.shape) if a.ndim else complex(out[0])
+
+    @property
+    def delay(self):
+        """Input delay L (float)."""
+        return self._c.delay
+
+
+class Fotf(_Evaluable):
     """SISO fractional-order transfer function with delay.
 
     Parameters
@@ -153,18 +168,7 @@ class Fotf:
         obj._c = c
         return obj
 
-    # --- contract with the time responses -------------------------------------------------------
-    def __call__(self, s):
-        """G(s) at complex points (principal branch, delay included); same shape as ``s``."""
-        a = np.asarray(s, dtype=complex)
-        out = self._c.evaluate(np.ascontiguousarray(a.reshape(-1)))
-        return out.reshape(a.shape) if a.ndim else complex(out[0])
-
-    @property
-    def delay(self):
-        """Input delay L (float)."""
-        return self._c.delay
-
+    # --- contract with the time responses: __call__ and delay from _Evaluable ---------------
     def without_delay(self):
         """The same transfer function with delay 0."""
         return Fotf._wrap(self._c.without_delay())
@@ -304,7 +308,7 @@ def _sum(a, b):
     return FotfSum._wrap(_core.fotf_delayed_sum(a, b))
 
 
-class FotfSum:
+class FotfSum(_Evaluable):
     """Exact sum of differently delayed terms, ``sum_k G_k(s) exp(-L_k s)``.
 
     Produced by adding :class:`Fotf` objects with different delays. Supports evaluation,
@@ -333,15 +337,6 @@ class FotfSum:
     def terms(self):
         """The terms as :class:`Fotf` objects, by increasing delay."""
         return [Fotf._wrap(t) for t in self._c.terms]
-
-    def __call__(self, s):
-        a = np.asarray(s, dtype=complex)
-        out = self._c.evaluate(np.ascontiguousarray(a.reshape(-1)))
-        return out.reshape(a.shape) if a.ndim else complex(out[0])
-
-    @property
-    def delay(self):
-        return self._c.delay
 
     def without_delay(self):
         return FotfSum._wrap(self._c.without_delay())

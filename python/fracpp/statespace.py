@@ -11,26 +11,9 @@ import numpy as np
 from . import _core
 from .lti import Fotf, commensurate_order
 from .solvers import linear_fode_exact, solve_linear_fode
+from .stepper import _matrix
 
 __all__ = ["FoStateSpace", "StateSpaceResponse", "ss", "tf2ss", "ss2tf"]
-
-
-def _matrix(value, name, rows=None, cols=None):
-    a = np.asarray(value)
-    if a.dtype == object or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
-        raise ValueError(f"{name} must be numeric, got dtype {a.dtype}")
-    if np.iscomplexobj(a):
-        raise ValueError(f"{name} must be real")
-    if a.ndim > 2:
-        raise ValueError(f"{name} must be at most 2-D, got shape {a.shape}")
-    m = np.atleast_2d(a.astype(float))
-    if rows is not None and m.shape[0] != rows:
-        raise ValueError(f"{name} must have {rows} rows, got shape {m.shape}")
-    if cols is not None and m.shape[1] != cols:
-        raise ValueError(f"{name} must have {cols} columns, got shape {m.shape}")
-    if not np.all(np.isfinite(m)):
-        raise ValueError(f"{name} must be finite")
-    return m
 
 
 def _alpha(alpha):

@@ -15,9 +15,15 @@ __all__ = ["PseudoStateSpace", "CallableFodeModel", "FractionalStepper", "kernel
 
 
 def _matrix(value, name, rows=None, cols=None):
-    m = np.atleast_2d(np.asarray(value, dtype=float))
-    if m.ndim != 2:
-        raise ValueError(f"{name} must be a 2-D array, got shape {np.shape(value)}")
+    """A real, finite 2-D float array (1-D and scalars promoted), with optional shape checks."""
+    a = np.asarray(value)
+    if a.dtype == object or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
+        raise ValueError(f"{name} must be numeric, got dtype {a.dtype}")
+    if np.iscomplexobj(a):
+        raise ValueError(f"{name} must be real")
+    if a.ndim > 2:
+        raise ValueError(f"{name} must be at most 2-D, got shape {a.shape}")
+    m = np.atleast_2d(a.astype(float))
     if rows is not None and m.shape[0] != rows:
         raise ValueError(f"{name} must have {rows} rows, got shape {m.shape}")
     if cols is not None and m.shape[1] != cols:

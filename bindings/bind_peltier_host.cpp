@@ -348,9 +348,11 @@ void bind_peltier_host(py::module_& m) {
   py::class_<PyEmulator>(m, "PeltierEmulator",
                          "The Peltier board emulated on a pseudo-terminal: the firmware core against a simulated "
                          "FO MIMO plate (dissertation eqs. 5.13-5.14) in a C++ thread.")
-      .def(py::init([](double speed, uint64_t seed, double ambient_c, bool noise, py::object faults) {
+      .def(py::init([](double speed, uint64_t seed, double ambient_c, bool noise, py::object faults,
+                       bool lockstep) {
              EmulatorOptions o;
              o.speed = speed;
+             o.lockstep = lockstep;
              o.seed = seed;
              o.ambient_c = ambient_c;
              o.noise = noise;
@@ -358,8 +360,15 @@ void bind_peltier_host(py::module_& m) {
              return std::make_unique<PyEmulator>(o);
            }),
            py::arg("speed") = 1.0, py::arg("seed") = 0, py::arg("ambient_c") = 22.0, py::arg("noise") = true,
-           py::arg("faults") = py::none())
+           py::arg("faults") = py::none(), py::arg("lockstep") = false)
       .def("start", [](PyEmulator& e) { return e.emu_.start(); }, Release())
+      .def("advance", [](PyEmulator& e, double seconds) { e.emu_.advance(seconds); }, py::arg("seconds"),
+           Release(),
+           "Lockstep only: run `seconds` of device time and return when the device has handled it "
+           "(replies and stream frames written).")
+      .def_property_readonly("lockstep", [](const PyEmulator& e) { return e.emu_.lockstep(); })
+      .def_property_readonly("virtual_time", [](const PyEmulator& e) { return e.emu_.virtual_time(); },
+                             "Device seconds since start (never restarts).")
       .def("stop", [](PyEmulator& e) { e.emu_.stop(); }, Release())
       .def_property_readonly("path", [](const PyEmulator& e) { return e.emu_.path(); })
       .def_property_readonly("running", [](const PyEmulator& e) { return e.emu_.running(); })

@@ -402,3 +402,61 @@ TEST(PeltierClient, LostStreamFramesAreCountedFromTheDeviceCounter) {
   EXPECT_GT(lost, 0u);
   EXPECT_EQ(received + lost, sent);
 }
+
+namespace {
+// One scripted host session against a lockstep emulator: arm, then 40 periods of 250 ms with a
+// square wave on u1; every sample's device time, readings and applied outputs.
+std::vector<std::vector<long>> lockstep_session(uint64_t seed) {
+  EmulatorOptions o;
+  o.seed = seed;
+  o.lockstep = true;  // noise on: the sensor noise must repeat too
+  Emulator emu(o);
+  Client client(emu.start(), patient());
+  emu.advance(0.5);  // the core reads its sensors round-robin
+  client.arm();
+  std::vector<std::vector<long>> rows;
+  const SampleFrame frozen = client.sample();
+  EXPECT_EQ(client.sample().sample.device_time_ms, frozen.sample.device_time_ms);  // time stands still
+  for (int k = 0; k < 40; ++k) {
+    client.set_out(k % 8 < 4 ? 200 : -200, 0, 2000);
+    emu.advance(0.25);
+    const Sample s = client.sample().sample;
+    std::vector<long> row{static_cast<long>(s.device_time_ms), s.applied[0], s.applied[1]};
+    for (int i = 0; i < kSensors; ++i) row.push_back(s.object_raw[i]);
+    rows.push_back(row);
+  }
+  EXPECT_NEAR(emu.virtual_time(), 0.5 + 40 * 0.25, 1e-12);
+  return rows;
+}
+}  // namespace
+
+TEST(PeltierEmulator, LockstepRunsRepeatExactlyForASeed) {
+  const auto a = lockstep_session(9), b = lockstep_session(9);
+  ASSERT_EQ(a.size(), 40u);
+  EXPECT_EQ(a, b);
+  const long t0 = a[0][0];
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k][0], t0 + 250 * static_cast<long>(k)) << k;  // exactly the host's periods
+  }
+  EXPECT_EQ(a[3][1], 200);
+  EXPECT_EQ(a[7][1], -200);
+  // the plate moves (the comparison above is not between constant records)
+  EXPECT_NE(a.front()[3], a.back()[3]);
+}
+
+TEST(PeltierEmulator, LockstepMisuseIsRefused) {
+  EmulatorOptions delayed;
+  delayed.lockstep = true;
+  delayed.faults.reply_delay_ms = 10.0;
+  EXPECT_THROW(Emulator{delayed}, std::invalid_argument);
+  EmulatorOptions o;
+  o.lockstep = true;
+  Emulator idle(o);
+  EXPECT_THROW(idle.advance(0.1), std::logic_error);  // not started
+  idle.start();
+  EXPECT_THROW(idle.advance(-0.1), std::invalid_argument);
+  EXPECT_THROW(idle.advance(std::nan("")), std::invalid_argument);
+  Emulator realtime(quiet());
+  realtime.start();
+  EXPECT_THROW(realtime.advance(0.1), std::logic_error);
+}

@@ -37,6 +37,10 @@ void EmulatorOptions::validate() const {
   require_in_range(speed, 0.01, 1000.0, "speed", true, true);
   require_in_range(ambient_c, -40.0, 80.0, "ambient_c", true, true);
   faults.validate();
+  if (lockstep && faults.reply_delay_ms > 0.0) {
+    throw std::invalid_argument("faults.reply_delay_ms needs the real-time clock: in lockstep the device "
+                                "time stands still while the host waits for a reply");
+  }
   plant.validate();
   sensors.validate();
 }
@@ -193,6 +197,9 @@ std::string Emulator::start() {
   impl_->sensors.update(impl_->plant.spots_c(), options_.ambient_c);
   impl_->boot(ResetCause::power_on);
   stop_.store(false);
+  target_ms_.store(0);
+  reached_ms_.store(0);
+  requested_s_ = 0.0;
   running_.store(true);
   thread_ = std::thread([this] { run(); });
   return path_;
@@ -202,6 +209,7 @@ void Emulator::stop() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
   running_.store(false);
+  advanced_.notify_all();
   if (impl_ && impl_->pty) impl_->pty->close();
 }
 
@@ -210,6 +218,25 @@ EmulatorStatus Emulator::status() const {
   return status_;
 }
 
+void Emulator::advance(double seconds) {
+  if (!options_.lockstep) throw std::logic_error("advance() needs an emulator started with lockstep = true");
+  require_finite(seconds, "seconds");
+  if (seconds < 0.0) throw std::invalid_argument("seconds must be >= 0, got " + std::to_string(seconds));
+  std::unique_lock<std::mutex> lock(advance_mutex_);
+  if (!running_.load()) throw std::logic_error("advance(): the emulator is not running");
+  requested_s_ += seconds;
+  const auto target = static_cast<uint64_t>(std::llround(requested_s_ * 1e3));
+  target_ms_.store(target);
+  // The thread polls at least every millisecond of wall time; 60 s is a hung device thread.
+  const bool done = advanced_.wait_for(lock, std::chrono::seconds(60), [&] {
+    return reached_ms_.load() >= target || !running_.load() || stop_.load();
+  });
+  if (!done) throw std::runtime_error("advance(): the emulator thread did not reach the target in 60 s");
+  if (reached_ms_.load() < target) throw std::logic_error("advance(): the emulator was stopped");
+}
+
+double Emulator::virtual_time() const { return static_cast<double>(reached_ms_.load()) * 1e-3; }
+
 void Emulator::run() {
   using Clock = std::chrono::steady_clock;
   Impl& im = *impl_;
@@ -217,18 +244,10 @@ void Emulator::run() {
   const auto wall0 = Clock::now();
   const double ms_per_wall_s = options_.speed * 1e3;
   uint8_t buf[512];
-  while (!stop_.load(std::memory_order_relaxed)) {
-    // Catch the device clock up with the wall clock, one device millisecond at a time, so that
-    // leases, sensor reads and stream periods see every millisecond even at high speed.
-    const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
-    const uint64_t target = static_cast<uint64_t>(wall * ms_per_wall_s);
-    while (im.virtual_ms < target) {
-      im.tick();
-      im.flush(pty);
-    }
-    // Host bytes: through the line faults into the core (replies are queued at once).
+  // Host bytes: through the line faults into the core (replies are queued at once).
+  const auto drain_host = [&](PseudoTerminal& line) {
     for (;;) {
-      const std::size_t n = pty.read(buf, sizeof buf);
+      const std::size_t n = line.read(buf, sizeof buf);
       if (n == 0) break;
       im.status.bytes_in += n;
       for (std::size_t i = 0; i < n; ++i) {
@@ -237,7 +256,22 @@ void Emulator::run() {
       }
       im.core->poll();
     }
-    im.flush(pty);
+    im.flush(line);
+  };
+  while (!stop_.load(std::memory_order_relaxed)) {
+    // Catch the device clock up with the wall clock, one device millisecond at a time, so that
+    // leases, sensor reads and stream periods see every millisecond even at high speed.
+    // In lockstep the target is the host's (advance()); the bytes the host sent before its
+    // advance() call are handled first, at the device time they were sent at.
+    const bool lockstep = options_.lockstep;
+    uint64_t target = lockstep ? target_ms_.load() : 0;
+    if (lockstep) drain_host(pty);
+    else target = static_cast<uint64_t>(std::chrono::duration<double>(Clock::now() - wall0).count() * ms_per_wall_s);
+    while (im.virtual_ms < target) {
+      im.tick();
+      im.flush(pty);
+    }
+    drain_host(pty);
     {
       std::lock_guard<std::mutex> lock(status_mutex_);
       EmulatorStatus& s = status_;
@@ -251,6 +285,13 @@ void Emulator::run() {
       s.decode_errors = im.core->decode_errors();
       const Eigen::Vector2d z = im.plant.zones_c();
       s.zones_c = {{z(0), z(1)}};
+    }
+    reached_ms_.store(im.virtual_ms);
+    if (lockstep) {
+      { std::lock_guard<std::mutex> guard(advance_mutex_); }  // no lost wake-up in advance()
+      advanced_.notify_all();
+      pty.wait_readable(2e-4);  // host bytes, or a new target within 0.2 ms
+      continue;
     }
     // Sleep until host bytes arrive or the next device millisecond is due (at most 1 ms wall).
     const double next_ms_wall = (static_cast<double>(im.virtual_ms + 1) / ms_per_wall_s) -

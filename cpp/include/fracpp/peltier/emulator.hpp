@@ -6,8 +6,14 @@
 /// faster than the wall clock: a host loop aiming at a period T of device time waits T / speed.
 /// Faults can be injected per run (line errors, delayed replies, a reset, a stuck sensor, an
 /// over-temperature event). Deterministic for a seed, given the same host traffic.
+///
+/// In lockstep mode (EmulatorOptions::lockstep) the device clock does not follow the wall clock:
+/// it stands still until the host calls advance(). Host bytes are then always handled at the
+/// same device time whatever the host's scheduling, so a run is deterministic for a seed and the
+/// same host program; the pty, the protocol and the core are the same as in real time.
 #include <array>
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -37,6 +43,8 @@ struct FaultPlan {
 struct EmulatorOptions {
   double speed = 1.0;           // device time / wall time, in [0.01, 1000]
   uint64_t seed = 0;
+  /// Device time advances only through Emulator::advance() (no reply delays in this mode).
+  bool lockstep = false;
   double ambient_c = 22.0;
   bool noise = true;            // sensor noise and read errors; off: exact quantised readings
   FaultPlan faults;
@@ -75,6 +83,14 @@ class Emulator {
   double speed() const { return options_.speed; }
   const EmulatorOptions& options() const { return options_; }
   EmulatorStatus status() const;
+  bool lockstep() const { return options_.lockstep; }
+  /// Lockstep only: runs `seconds` of device time (rounded to whole milliseconds, the rounding
+  /// carried over to the next call) and returns when the device has handled all of it, replies
+  /// and stream frames written to the pty. Throws std::logic_error in real-time mode or when not
+  /// running, std::invalid_argument for a negative or non-finite `seconds`.
+  void advance(double seconds);
+  /// Device seconds since start (never restarts; in real time it follows the wall clock).
+  double virtual_time() const;
 
  private:
   struct Impl;
@@ -86,6 +102,11 @@ class Emulator {
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> target_ms_{0};   // lockstep: run the device up to here
+  std::atomic<uint64_t> reached_ms_{0};  // device time handled so far
+  double requested_s_ = 0.0;             // lockstep: sum of advance() requests
+  std::mutex advance_mutex_;
+  std::condition_variable advanced_;
   mutable std::mutex status_mutex_;
   EmulatorStatus status_;
 };

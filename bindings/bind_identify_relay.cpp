@@ -19,8 +19,20 @@ namespace {
 // GIL is held by the calling binding).
 class PySampleSource final : public SampleSource {
  public:
-  PySampleSource(py::object obj, double dt) : obj_(std::move(obj)), step_(obj_.attr("step")), dt_(dt) {}
+  PySampleSource(py::object obj, double dt)
+      : obj_(std::move(obj)), step_(obj_.attr("step")), dt_(dt), has_time_(py::hasattr(obj_, "time")) {}
   double dt() const override { return dt_; }
+  // The source's `time` attribute (s, the instant of the last sample), when it has one.
+  double time() const override {
+    if (!has_time_) return std::numeric_limits<double>::quiet_NaN();
+    py::object t = obj_.attr("time");
+    try {
+      return t.cast<double>();
+    } catch (const py::cast_error&) {
+      throw std::invalid_argument("source.time must be a float (s), got " +
+                                  std::string(py::str(py::type::of(t).attr("__name__"))));
+    }
+  }
   double step(double u) override {
     py::object y = step_(u);  // a Python exception (device fault) propagates
     try {
@@ -34,7 +46,18 @@ class PySampleSource final : public SampleSource {
  private:
   py::object obj_, step_;
   double dt_;
+  bool has_time_;
 };
+
+LimitCycleOptions cycle_options(int min_periods, int settle_periods, double rtol, int n_harmonics, int max_periods) {
+  LimitCycleOptions o;
+  o.min_periods = min_periods;
+  o.settle_periods = settle_periods;
+  o.rtol = rtol;
+  o.n_harmonics = n_harmonics;
+  o.max_periods = max_periods;
+  return o;
+}
 
 RelayExperimentOptions make_options(double t_max, double u0, double reference, int baseline_samples, int sign,
                                     double auto_threshold, double y_min, double y_max, double u_min, double u_max,
@@ -52,11 +75,7 @@ RelayExperimentOptions make_options(double t_max, double u0, double reference, i
   o.u_min = u_min;
   o.u_max = u_max;
   o.max_switches = max_switches;
-  o.cycle.min_periods = min_periods;
-  o.cycle.settle_periods = settle_periods;
-  o.cycle.rtol = rtol;
-  o.cycle.n_harmonics = n_harmonics;
-  o.cycle.max_periods = max_periods;
+  o.cycle = cycle_options(min_periods, settle_periods, rtol, n_harmonics, max_periods);
   return o;
 }
 
@@ -144,15 +163,18 @@ void bind_identify_relay(py::module_& m) {
       "analyze_limit_cycle",
       [](double dt, const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& y,
          int min_periods, int settle_periods, double rtol, int n_harmonics, int max_periods) {
-        LimitCycleOptions o;
-        o.min_periods = min_periods;
-        o.settle_periods = settle_periods;
-        o.rtol = rtol;
-        o.n_harmonics = n_harmonics;
-        o.max_periods = max_periods;
-        return analyze_limit_cycle(dt, u, y, o);
+        return analyze_limit_cycle(dt, u, y, cycle_options(min_periods, settle_periods, rtol, n_harmonics, max_periods));
       },
       py::arg("dt"), py::arg("u"), py::arg("y"), py::arg("min_periods"), py::arg("settle_periods"), py::arg("rtol"),
+      py::arg("n_harmonics"), py::arg("max_periods"));
+  m.def(
+      "analyze_limit_cycle_at",
+      [](const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<const Eigen::VectorXd>& u,
+         const Eigen::Ref<const Eigen::VectorXd>& y, int min_periods, int settle_periods, double rtol,
+         int n_harmonics, int max_periods) {
+        return analyze_limit_cycle(t, u, y, cycle_options(min_periods, settle_periods, rtol, n_harmonics, max_periods));
+      },
+      py::arg("t"), py::arg("u"), py::arg("y"), py::arg("min_periods"), py::arg("settle_periods"), py::arg("rtol"),
       py::arg("n_harmonics"), py::arg("max_periods"));
 
   m.def(

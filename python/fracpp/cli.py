@@ -231,6 +231,8 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument("--no-lab", action="store_true", help="only the core showcase")
     demo.add_argument("--speed", type=float, default=None, help="emulator time factor")
     demo.add_argument("--quick", action="store_true", help="a reduced lab workflow (for tests)")
+    demo.add_argument("--lockstep", action="store_true",
+                      help="emulator clock in lockstep with the host (reproducible, no real time)")
 
     labp = sub.add_parser("lab", help="the Peltier board and its emulator")
     lsub = labp.add_subparsers(dest="lab_command", required=True)
@@ -282,7 +284,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "demo":
         from .demo import run_demo
 
-        run_demo(args.out, lab=not args.no_lab, speed=args.speed, quick=args.quick)
+        run_demo(args.out, lab=not args.no_lab, speed=args.speed, quick=args.quick,
+                 lockstep=args.lockstep)
         return 0
     handlers = {"diagnose": _diagnose, "ambient": _ambient, "step": _step, "relay": _relay}
     return handlers[args.lab_command](args)

@@ -30,7 +30,7 @@ DEMO_SPEED = 50.0
 
 
 def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,
-             quick: bool = False) -> list[pathlib.Path]:
+             quick: bool = False, lockstep: bool = False) -> list[pathlib.Path]:
     """Run the showcase, print its figures of merit and return the paths written.
 
     Parameters
@@ -42,6 +42,9 @@ def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,
         Emulator time factor (default :data:`DEMO_SPEED`).
     quick : bool
         A reduced workflow (one element, short checks) for tests.
+    lockstep : bool
+        Run the emulator in lockstep (its clock advances only while the host waits): the
+        report is then the same on every run and machine, produced as fast as the host goes.
     """
     import fracpp
 
@@ -133,17 +136,18 @@ def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,
 
     print("\nFigures: " + ", ".join(str(p) for p in written))
     if lab:
-        written += run_lab_demo(folder / "lab", speed=speed, quick=quick)
+        written += run_lab_demo(folder / "lab", speed=speed, quick=quick, lockstep=lockstep)
     return written
 
 
-def run_lab_demo(out, speed=None, quick=False):
+def run_lab_demo(out, speed=None, quick=False, lockstep=False):
     """The section-7.1 workflow on the emulator; returns the report and figure paths."""
     from .lab import connect
     from .lab.workflow import platform_workflow
 
     speed = DEMO_SPEED if speed is None else float(speed)
-    print(f"\nLab: starting the Peltier emulator at x{speed:g} real time; section-7.1 "
+    clock = "in lockstep with the host" if lockstep else f"at x{speed:g} real time"
+    print(f"\nLab: starting the Peltier emulator {clock}; section-7.1 "
           "identification workflow through the serial protocol")
     from .lab.workflow import DEFAULT_RELAY
 
@@ -151,7 +155,7 @@ def run_lab_demo(out, speed=None, quick=False):
               relay=dict(DEFAULT_RELAY, precondition=100.0)) if quick else {}
     # generous link timeouts: on a loaded machine the emulator thread can be late to answer
     with connect("emulator", speed=speed, in_process=True, seed=1, timeout=0.2,
-                 retries=5) as board:
+                 retries=5, lockstep=lockstep) as board:
         res = platform_workflow(board, out, progress=lambda text: print(f"  {text}", flush=True),
                                 **kw)
     print(f"  {'ok' if res.success else 'INCOMPLETE'}: {res.message}")

@@ -4,7 +4,9 @@
 // (section 5.2, tables 5.1-5.4).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <complex>
 #include <limits>
 #include <stdexcept>
@@ -340,4 +342,101 @@ TEST(LimitCycleAnalysis, ExactHarmonicsOfKnownPeriodicSignals) {
   EXPECT_NEAR(std::abs(c.y_harmonics(3)), 0.1, 1e-5);
   EXPECT_NEAR(c.distortion, 0.05, 1e-5);
   EXPECT_NEAR(c.amplitude, 2.0, 0.1);  // half peak-to-peak of the sum
+}
+
+namespace {
+// Sampling instants of a loop that runs late and sometimes misses periods: spacing dt (1 +/- 0.4)
+// with every 23rd interval three periods long, plus the given instants inserted exactly.
+Eigen::VectorXd jittered_grid(double dt, double t_end, const std::vector<double>& insert, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jitter(0.6, 1.4);
+  std::vector<double> t{0.0};
+  for (long k = 1; t.back() < t_end; ++k) t.push_back(t.back() + dt * (k % 23 == 0 ? 3.0 : jitter(rng)));
+  for (double x : insert) t.push_back(x);
+  std::sort(t.begin(), t.end());
+  std::vector<double> unique;
+  for (double x : t) {
+    if (unique.empty() || x > unique.back() + 1e-9) unique.push_back(x);
+  }
+  return Eigen::Map<Eigen::VectorXd>(unique.data(), static_cast<Eigen::Index>(unique.size()));
+}
+}  // namespace
+
+TEST(LimitCycleAnalysis, NonUniformSamplingInstants) {
+  // u: square wave +-1 of period P switching exactly at sample instants; y = 2 cos(w t - 0.5) +
+  // 0.1 cos(3 w t + 1). Over whole periods U1 = (2 / P) int u e^{-j w t} dt = -4 j / pi and
+  // Y1 = 2 e^{-0.5 j}, so G = (pi / 2) e^{j (pi / 2 - 0.5)}; the trapezoidal rule on the uneven
+  // grid (about 600 samples a period) costs O((w dt)^2).
+  const double P = 3.14159, w = 2.0 * kPi / P, dt = 0.005;
+  std::vector<double> switches;
+  for (int m = 0; m <= 16; ++m) switches.push_back(0.5 * m * P);
+  const Eigen::VectorXd t = jittered_grid(dt, 8.0 * P - 1e-3, switches, 3);
+  const Eigen::Index n = t.size();
+  Eigen::VectorXd u(n), y(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double phase = std::fmod(t(k) + 1e-12, P);
+    u(k) = phase < 0.5 * P ? 1.0 : -1.0;
+    y(k) = 2.0 * std::cos(w * t(k) - 0.5) + 0.1 * std::cos(3.0 * w * t(k) + 1.0);
+  }
+  fracpp::LimitCycleOptions o;
+  o.settle_periods = 1;
+  const auto c = fracpp::analyze_limit_cycle(t, u, y, o);
+  ASSERT_TRUE(c.success) << c.message;
+  EXPECT_NEAR(c.period, P, 1e-4 * P);
+  EXPECT_LT(std::abs(c.g - std::polar(kPi / 2.0, kPi / 2.0 - 0.5)), 2e-4 * kPi / 2.0);
+  EXPECT_LT(c.noise_level, 1e-4);  // smooth: no noise read into the uneven spacing
+  // The same samples taken on the loop's nominal grid k dt: the missed periods shorten the time
+  // axis and the period comes out wrong, the failure the instants avoid.
+  const auto wrong = fracpp::analyze_limit_cycle(dt, u, y, o);
+  EXPECT_TRUE(!wrong.success || std::abs(wrong.period / P - 1.0) > 1e-2) << wrong.period;
+  EXPECT_THROW(fracpp::analyze_limit_cycle(Eigen::VectorXd(t.reverse()), u, y, o), std::invalid_argument);
+}
+
+namespace {
+// A first-order plant K / (T s + 1) sampled by a late, period-missing loop: exact zero-order-hold
+// steps of the uneven lengths of jittered_grid, reporting the true instants through time().
+class LateFirstOrderSource final : public fracpp::SampleSource {
+ public:
+  LateFirstOrderSource(double K, double T, double dt, bool report_time)
+      : K_(K), T_(T), dt_(dt), report_(report_time), grid_(jittered_grid(dt, 1e4 * dt, {}, 11)) {}
+  double dt() const override { return dt_; }
+  double step(double u) override {
+    if (k_ >= 0) {
+      const double h = grid_(k_ + 1) - grid_(k_);
+      y_ = K_ * u + (y_ - K_ * u) * std::exp(-h / T_);
+    }
+    ++k_;
+    return y_;
+  }
+  double time() const override { return report_ ? grid_(k_) : std::numeric_limits<double>::quiet_NaN(); }
+
+ private:
+  double K_, T_, dt_;
+  bool report_;
+  Eigen::VectorXd grid_;
+  Eigen::Index k_ = -1;
+  double y_ = 0.0;
+};
+}  // namespace
+
+TEST(RelayExperiment, LateLoopAnalysedOnItsTrueSampleTimes) {
+  // A relay with hysteresis around 1 / (10 s + 1), 400 samples a period: G at the measured
+  // frequency against the exact 1 / (10 j w + 1) when the source reports its instants; taken on
+  // the nominal grid instead, the missed periods put the point at the wrong frequency.
+  auto p = relay(RelayKind::hysteresis);
+  p.hysteresis = 0.1;
+  fracpp::RelayExperimentOptions o;
+  o.t_max = 100.0;
+  o.reference = 0.0;
+  o.u0 = 0.0;
+  LateFirstOrderSource timed(1.0, 10.0, 0.01, true);
+  const auto r = fracpp::run_relay_experiment(timed, p, o);
+  ASSERT_TRUE(r.success) << r.message;
+  const cd truth = 1.0 / cd(1.0, 10.0 * r.cycle.omega);
+  EXPECT_LT(std::abs(r.cycle.g / truth - 1.0), 2e-3);
+  EXPECT_GT(r.t(r.t.size() - 1), r.dt * static_cast<double>(r.t.size() - 1) * 1.02);  // the true clock ran longer
+  LateFirstOrderSource untimed(1.0, 10.0, 0.01, false);
+  const auto bad = fracpp::run_relay_experiment(untimed, p, o);
+  EXPECT_TRUE(!bad.success || std::abs(bad.cycle.g / (1.0 / cd(1.0, 10.0 * bad.cycle.omega)) - 1.0) > 2e-2)
+      << bad.message;
 }

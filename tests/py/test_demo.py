@@ -19,13 +19,16 @@ def test_demo_writes_its_figures(tmp_path, capsys):
 
 def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
     """The section-7.1 workflow, reduced to one element, on the emulator through the protocol:
-    the identified element against the emulator's true model (eq. 5.14, heating branch)."""
+    the identified element against the emulator's true model (eq. 5.14, heating branch).
+
+    In lockstep (the device clock advances only while the host waits) the run does not depend
+    on how loaded this machine is; the real-time path is `make demo`'s and the host tests'."""
     import numpy as np
 
     import fracpp.lab as lab
     from fracpp.lab.workflow import DEFAULT_RELAY, platform_workflow
 
-    with lab.connect("emulator", speed=60, in_process=True, seed=2) as board:
+    with lab.connect("emulator", speed=60, in_process=True, seed=2, lockstep=True) as board:
         res = platform_workflow(board, tmp_path, inputs=(0,), outputs=(0,), ambient_duration=10.0,
                                 settle=0.0, relay=dict(DEFAULT_RELAY, precondition=100.0,
                                                        t_max=300.0))
@@ -41,10 +44,12 @@ def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
     assert p["K"] == pytest.approx(expected, rel=0.04)
     assert abs(p["alpha"] - true["alpha"]) <= 0.1
     # the measured frequency points are the true element's magnitude there (the sensor filter
-    # 1/(0.2 s + 1) costs under 1 % at these frequencies)
+    # 1/(0.2 s + 1) costs under 1 % at these frequencies). The hysteresis relay's point (about 21
+    # samples a period, its switching quantised to them, 0.02 K sensor steps) scatters with the
+    # seed: over seeds 0-7 by 1.4 % (sd), at most 3.0 %; the FO-integrator relay's by 0.3 %.
     G = fracpp.Fotf([true["gain"]], [0.0], [true["time_constant"], 1.0], [true["alpha"], 0.0])
-    for x in e.experiments[1:3]:
-        assert abs(x.G) == pytest.approx(abs(G(1j * x.omega)), rel=0.03)
+    for x, rel in zip(e.experiments[1:3], (0.04, 0.01)):
+        assert abs(x.G) == pytest.approx(abs(G(1j * x.omega)), rel=rel)
     md = res.report_md.read_text()
     assert "| y0 <- u1 |" in md and "Relative gain array" in md
     assert res.report_html.read_text().startswith("<!DOCTYPE html>")

@@ -216,6 +216,34 @@ def test_analyze_limit_cycle_of_known_periodic_signals():
         analyze_limit_cycle(np.zeros(10), np.zeros(11), dt)
 
 
+def test_analyze_limit_cycle_on_uneven_sampling_instants():
+    # A square wave u = +-1 of period P switching at sample instants, y = 2 cos(w t - 0.5) +
+    # 0.1 cos(3 w t + 1), sampled by a loop that runs up to 40 % late and misses every 23rd
+    # period: over whole periods U1 = -4j/pi (closed form), Y1 = 2 e^{-0.5j}.
+    P, dt = 3.14159, 0.005
+    w = 2 * math.pi / P
+    rng = np.random.default_rng(1)
+    steps = dt * rng.uniform(0.6, 1.4, 6000)
+    steps[22::23] = 3 * dt
+    t = np.unique(np.concatenate([np.cumsum(np.r_[0.0, steps]), 0.5 * P * np.arange(17)]))
+    t = t[t < 8 * P - 1e-3]
+    u = np.where(np.mod(t + 1e-12, P) < 0.5 * P, 1.0, -1.0)
+    y = 2 * np.cos(w * t - 0.5) + 0.1 * np.cos(3 * w * t + 1)
+    c = analyze_limit_cycle(u, y, t=t, settle_periods=1)
+    assert c.success, c.message
+    assert c.period == pytest.approx(P, rel=1e-4)
+    assert abs(c.G - 0.5 * math.pi * np.exp(1j * (0.5 * math.pi - 0.5))) < 2e-4 * math.pi / 2
+    # on the nominal grid k dt the same samples give the wrong period
+    wrong = analyze_limit_cycle(u, y, dt, settle_periods=1)
+    assert not wrong.success or abs(wrong.period / P - 1) > 0.01
+    with pytest.raises(ValueError, match="exactly one of dt"):
+        analyze_limit_cycle(u, y)
+    with pytest.raises(ValueError, match="exactly one of dt"):
+        analyze_limit_cycle(u, y, dt, t=t)
+    with pytest.raises(ValueError, match="strictly increasing"):
+        analyze_limit_cycle(u, y, t=t[::-1])
+
+
 class DeviceFault(Exception):
     pass
 

@@ -157,3 +157,76 @@ def test_metadata_names_the_emulator():
     with lab.connect("emulator", speed=SPEED) as board:
         assert "fracpp.lab.emulator --speed 20.0" in board.metadata()["emulator"]
         assert board.true_model() is None
+
+
+def _late_every(board, n, factor=3.0):
+    """Make every n-th wait of the board's host last ``factor`` times as long (a host that
+    misses periods), in lockstep: the device sees exactly that."""
+    calls = [0]
+    sleep = board.sleep
+
+    def late(seconds):
+        calls[0] += 1
+        sleep(seconds * (factor if calls[0] % n == 0 else 1.0))
+
+    board.sleep = late
+
+
+def test_relay_through_a_host_that_misses_periods_is_analysed_on_the_device_clock():
+    """A host that misses every 17th period (its wait three times too long): the channel reports
+    the device's sample times and the limit cycle is analysed on them, so the relay's frequency
+    point is still the true element's (eq. 5.14, heating branch; the sensor filter 1/(0.2 s + 1)
+    costs under 1 % here). Taken on the nominal grid the same run is off by about 9 %."""
+    from fracpp.identify import Relay, relay_experiment
+
+    with lab.connect("emulator", speed=60, in_process=True, seed=4, lockstep=True) as board:
+        _late_every(board, 17)
+        board.arm()
+        ch = board.channel(input=0, output=0, period=0.5)
+        ch.start(-45.0)
+        for _ in range(200):
+            ch.step(-45.0)
+        r = relay_experiment(ch, Relay("fo_integrator", amplitude=30.0, alpha=1.2, hysteresis=0.3),
+                             u0=-45.0, sign="auto", t_max=400.0)
+        true = board.true_model()["heating"][0][0]
+    assert r.success, r.message
+    assert r.overruns > 5
+    # the record's clock is the device's: longer than the nominal (n - 1) dt
+    assert r.t[-1] > 1.05 * (r.t.size - 1) * ch.dt
+    assert np.all(np.diff(r.t) >= 0.5 * ch.dt)
+    G = fracpp.Fotf([true["gain"]], [0.0], [true["time_constant"], 1.0], [true["alpha"], 0.0])
+    assert abs(r.G) == pytest.approx(abs(G(1j * r.omega)), rel=0.015)
+
+
+def test_lockstep_runs_repeat_exactly_for_a_seed(tmp_path):
+    runs = []
+    for k in range(2):
+        with lab.connect("emulator", speed=60, in_process=True, seed=6, lockstep=True) as board:
+            r = lab.step_test(board, input=0, amplitude=-80, duration=20.0, period=0.25, pre=2.0,
+                              out=tmp_path / str(k))
+            loop = board.loop(0.25, ticks=10)
+            for _ in loop:
+                board.sample()
+        assert r.success, r.message
+        assert loop.stats().missed == 0 and loop.stats().jitter_max < 1e-9
+        _, cols = lab.load_run(r.path)
+        runs.append(cols)
+    assert np.all(np.diff(runs[0]["device_time_ms"]) == 250)
+    for key in ("device_time_ms", "object0_c", "object1_c", "ambient0_c", "applied1"):
+        assert np.array_equal(runs[0][key], runs[1][key]), key
+    assert np.ptp(runs[0]["object0_c"]) > 0.5  # the plate heated: not two constant records
+
+
+def test_lockstep_needs_the_in_process_emulator(emulator):
+    _, path = emulator
+    with pytest.raises(ValueError, match="lockstep"):
+        lab.connect("emulator", speed=SPEED, lockstep=True)
+    with pytest.raises(ValueError, match="lockstep"):
+        lab.connect(path, speed=SPEED, lockstep=True)
+    emu = lab.PeltierEmulator(speed=SPEED)
+    emu.start()
+    try:
+        with pytest.raises(RuntimeError, match="lockstep"):
+            emu.advance(1.0)
+    finally:
+        emu.stop()

@@ -28,16 +28,23 @@ double median_of(std::vector<double> v) {
   return *mid;
 }
 
-// Robust noise standard deviation from second differences (white noise: var(d2) = 6 sigma^2);
-// the smooth signal's contribution y'' dt^2 and the few kinks at relay switches are outliers
-// for the median absolute deviation.
-double noise_from_second_differences(const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Index lo, Eigen::Index hi) {
+// Robust noise standard deviation from the residuals of linear interpolation between neighbours,
+// e_i = y_i - (h2 y_{i-1} + h1 y_{i+1}) / (h1 + h2) (on a uniform grid minus half the second
+// difference): white noise gives var(e_i) = sigma^2 (1 + (h1^2 + h2^2) / (h1 + h2)^2); the smooth
+// signal's contribution y'' h^2 and the few kinks at relay switches are outliers for the median
+// absolute deviation.
+double noise_from_residuals(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                            Eigen::Index lo, Eigen::Index hi) {
   std::vector<double> d;
-  for (Eigen::Index i = std::max<Eigen::Index>(lo, 1); i + 1 < hi; ++i) d.push_back(y(i + 1) - 2.0 * y(i) + y(i - 1));
+  for (Eigen::Index i = std::max<Eigen::Index>(lo, 1); i + 1 < hi; ++i) {
+    const double h1 = t(i) - t(i - 1), h2 = t(i + 1) - t(i), h = h1 + h2;
+    const double e = y(i) - (h2 * y(i - 1) + h1 * y(i + 1)) / h;
+    d.push_back(e / std::sqrt(1.0 + (h1 * h1 + h2 * h2) / (h * h)));
+  }
   if (d.size() < 8) return 0.0;
   const double med = median_of(d);
   for (double& x : d) x = std::abs(x - med);
-  return 1.482602218505602 * median_of(d) / std::sqrt(6.0);
+  return 1.482602218505602 * median_of(d);
 }
 
 struct Cycles {
@@ -48,7 +55,20 @@ struct Cycles {
   bool ok = false;
 };
 
-Cycles detect_cycles(double dt, const Eigen::Ref<const Eigen::VectorXd>& y) {
+// Index of the last sample at or before x (clamped to [0, n - 2]): the interval holding x.
+Eigen::Index interval_at(const Eigen::Ref<const Eigen::VectorXd>& t, double x) {
+  const double* b = t.data();
+  const double* e = b + t.size();
+  const auto i = static_cast<Eigen::Index>(std::upper_bound(b, e, x) - b) - 1;
+  return std::clamp<Eigen::Index>(i, 0, t.size() - 2);
+}
+
+// First sample at or after x.
+Eigen::Index first_at_or_after(const Eigen::Ref<const Eigen::VectorXd>& t, double x) {
+  return static_cast<Eigen::Index>(std::lower_bound(t.data(), t.data() + t.size(), x) - t.data());
+}
+
+Cycles detect_cycles(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<const Eigen::VectorXd>& y) {
   Cycles c;
   const Eigen::Index n = y.size();
   const Eigen::Index lo = n / 2;
@@ -59,7 +79,7 @@ Cycles detect_cycles(double dt, const Eigen::Ref<const Eigen::VectorXd>& y) {
   const double ymax = y.segment(lo, n - lo).maxCoeff(), ymin = y.segment(lo, n - lo).minCoeff();
   c.centre = 0.5 * (ymax + ymin);
   c.half = 0.5 * (ymax - ymin);
-  c.noise = noise_from_second_differences(y, lo, n);
+  c.noise = noise_from_residuals(t, y, lo, n);
   if (!(c.half > 1e-12 * (1.0 + std::abs(c.centre))) || c.half < 6.0 * c.noise) {
     c.message = "no oscillation: the output's half range " + fmt(c.half) + " is not above the noise level " +
                 fmt(c.noise);
@@ -78,7 +98,7 @@ Cycles detect_cycles(double dt, const Eigen::Ref<const Eigen::VectorXd>& y) {
         while (j > last_event && !(y(j) < c.centre && y(j + 1) >= c.centre)) --j;
         if (y(j) < c.centre && y(j + 1) >= c.centre) {
           const double f = (c.centre - y(j)) / (y(j + 1) - y(j));
-          c.events.push_back((static_cast<double>(j) + f) * dt);
+          c.events.push_back(t(j) + f * (t(j + 1) - t(j)));
         }
         last_event = i;
       }
@@ -87,8 +107,8 @@ Cycles detect_cycles(double dt, const Eigen::Ref<const Eigen::VectorXd>& y) {
   }
   for (std::size_t k = 1; k < c.events.size(); ++k) {
     c.periods.push_back(c.events[k] - c.events[k - 1]);
-    const auto i0 = static_cast<Eigen::Index>(std::ceil(c.events[k - 1] / dt));
-    const auto i1 = std::min<Eigen::Index>(n - 1, static_cast<Eigen::Index>(std::floor(c.events[k] / dt)));
+    const Eigen::Index i0 = first_at_or_after(t, c.events[k - 1]);
+    const Eigen::Index i1 = std::min<Eigen::Index>(n - 1, first_at_or_after(t, c.events[k]) - 1);
     double mx = y(i0), mn = y(i0), sum = 0.0;
     for (Eigen::Index i = i0; i <= i1; ++i) mx = std::max(mx, y(i)), mn = std::min(mn, y(i)), sum += y(i);
     c.amplitudes.push_back(0.5 * (mx - mn));
@@ -162,15 +182,27 @@ void validate_cycle_options(const LimitCycleOptions& o) {
 LimitCycle analyze_limit_cycle(double dt, const Eigen::Ref<const Eigen::VectorXd>& u,
                                const Eigen::Ref<const Eigen::VectorXd>& y, const LimitCycleOptions& o) {
   require_positive(dt, "dt");
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(y.size(), 0.0, dt * static_cast<double>(y.size() - 1));
+  return analyze_limit_cycle(t, u, y, o);
+}
+
+LimitCycle analyze_limit_cycle(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<const Eigen::VectorXd>& u,
+                               const Eigen::Ref<const Eigen::VectorXd>& y, const LimitCycleOptions& o) {
   validate_cycle_options(o);
-  if (u.size() != y.size()) {
-    throw std::invalid_argument("u and y must have the same length, got " + std::to_string(u.size()) + " and " +
-                                std::to_string(y.size()));
+  if (u.size() != y.size() || t.size() != y.size()) {
+    throw std::invalid_argument("t, u and y must have the same length, got " + std::to_string(t.size()) + ", " +
+                                std::to_string(u.size()) + " and " + std::to_string(y.size()));
+  }
+  if (!t.allFinite()) throw std::invalid_argument("t must be finite");
+  for (Eigen::Index i = 1; i < t.size(); ++i) {
+    if (!(t(i) > t(i - 1))) throw std::invalid_argument("t must be strictly increasing (at index " + std::to_string(i) + ")");
   }
   if (!u.allFinite()) throw std::invalid_argument("u must be finite");
   if (!y.allFinite()) throw std::invalid_argument("y must be finite");
   LimitCycle r;
-  const Cycles c = detect_cycles(dt, y);
+  const Cycles c = detect_cycles(t, y);
+  // the mean sample spacing sets the tolerance for sampled switching instants
+  const double dt = y.size() > 1 ? (t(y.size() - 1) - t(0)) / static_cast<double>(y.size() - 1) : 1.0;
   r.noise_level = c.noise;
   r.cycle_periods = Eigen::Map<const Eigen::VectorXd>(c.periods.data(), static_cast<Eigen::Index>(c.periods.size()));
   r.cycle_amplitudes =
@@ -198,33 +230,32 @@ LimitCycle analyze_limit_cycle(double dt, const Eigen::Ref<const Eigen::VectorXd
   const double w = r.omega, len = tb - ta;
   Eigen::VectorXcd U = Eigen::VectorXcd::Zero(K + 1), Y = Eigen::VectorXcd::Zero(K + 1);
   const Eigen::Index n = y.size();
-  const auto ia = static_cast<Eigen::Index>(std::floor(ta / dt));  // t_ia <= ta < t_ia+1
-  const auto ib = std::min<Eigen::Index>(n - 1, static_cast<Eigen::Index>(std::ceil(tb / dt)));
+  const Eigen::Index ia = interval_at(t, ta);  // t_ia <= ta < t_ia+1
+  const Eigen::Index ib = std::min<Eigen::Index>(n - 1, first_at_or_after(t, tb));
   std::vector<cd> pw(static_cast<std::size_t>(K + 1));
   auto powers = [&](double t) {
     const cd z = std::polar(1.0, -w * t);
     pw[0] = 1.0;
     for (int k = 1; k <= K; ++k) pw[static_cast<std::size_t>(k)] = pw[static_cast<std::size_t>(k - 1)] * z;
   };
-  auto yat = [&](double t) {
-    const double s = t / dt;
-    const auto i = std::min<Eigen::Index>(n - 2, static_cast<Eigen::Index>(std::floor(s)));
-    const double f = s - static_cast<double>(i);
+  auto yat = [&](double x) {
+    const Eigen::Index i = interval_at(t, x);
+    const double f = (x - t(i)) / (t(i + 1) - t(i));
     return (1.0 - f) * y(i) + f * y(i + 1);
   };
   // Piece [lo, hi] within sample interval i: u held at u(i); y by the trapezoidal rule.
   std::vector<cd> plo(static_cast<std::size_t>(K + 1));
   double umin = u(std::min(ia, n - 1)), umax = umin;
   for (Eigen::Index i = ia; i < ib; ++i) {
-    const double lo = std::max(ta, static_cast<double>(i) * dt), hi = std::min(tb, static_cast<double>(i + 1) * dt);
+    const double lo = std::max(ta, t(i)), hi = std::min(tb, t(i + 1));
     if (!(hi > lo)) continue;
     umin = std::min(umin, u(i));
     umax = std::max(umax, u(i));
     powers(lo);
     plo = pw;
-    const double ylo = (lo == static_cast<double>(i) * dt) ? y(i) : yat(lo);
+    const double ylo = (lo == t(i)) ? y(i) : yat(lo);
     powers(hi);
-    const double yhi = (hi == static_cast<double>(i + 1) * dt) ? y(i + 1) : yat(hi);
+    const double yhi = (hi == t(i + 1)) ? y(i + 1) : yat(hi);
     const double h = hi - lo;
     U(0) += u(i) * h;
     Y(0) += 0.5 * h * (ylo + yhi);
@@ -245,8 +276,8 @@ LimitCycle analyze_limit_cycle(double dt, const Eigen::Ref<const Eigen::VectorXd
     // (2 / len) int (t - t_a) e^{-j k w t} dt = 2 j e^{-j k w t_a} / (k w).
     auto means = [&](double lo, double hi, double& um, double& ym) {
       um = ym = 0.0;
-      for (Eigen::Index i = static_cast<Eigen::Index>(std::floor(lo / dt)); i < ib; ++i) {
-        const double a = std::max(lo, static_cast<double>(i) * dt), b = std::min(hi, static_cast<double>(i + 1) * dt);
+      for (Eigen::Index i = interval_at(t, lo); i < ib; ++i) {
+        const double a = std::max(lo, t(i)), b = std::min(hi, t(i + 1));
         if (!(b > a)) continue;
         um += u(i) * (b - a);
         ym += 0.5 * (b - a) * (yat(a) + yat(b));
@@ -275,7 +306,7 @@ LimitCycle analyze_limit_cycle(double dt, const Eigen::Ref<const Eigen::VectorXd
   r.g = Y(1) / U(1);
   r.distortion = K >= 2 ? Y.tail(K - 1).norm() / std::abs(Y(1)) : 0.0;
   r.u_distortion = K >= 2 ? U.tail(K - 1).norm() / std::abs(U(1)) : 0.0;
-  r.noise_level = noise_from_second_differences(y, std::max<Eigen::Index>(ia, 1), ib);
+  r.noise_level = noise_from_residuals(t, y, std::max<Eigen::Index>(ia, 1), ib);
   r.success = true;
   r.message = "sustained oscillation: " + std::to_string(count) + " periods of " + fmt(r.period) + " s";
   return r;
@@ -310,15 +341,16 @@ RelayExperimentResult run_relay_experiment(SampleSource& source, const RelayPara
   res.u0 = o.u0;
   res.sign = o.sign;
   Relay block(relay, dt);
-  std::vector<double> us, ys;
+  std::vector<double> us, ys, ts;
   us.reserve(static_cast<std::size_t>(std::min<Eigen::Index>(n_max, 1 << 22)));
   ys.reserve(us.capacity());
+  ts.reserve(us.capacity());
+  double t_first = 0.0;  // source time of the first sample
 
   auto finish = [&](bool ok, const std::string& msg) {
     res.success = ok;
     res.message = msg;
-    res.t = Eigen::VectorXd::LinSpaced(static_cast<Eigen::Index>(ys.size()), 0.0,
-                                       dt * (static_cast<double>(ys.size()) - 1.0));
+    res.t = Eigen::Map<Eigen::VectorXd>(ts.data(), static_cast<Eigen::Index>(ts.size()));
     res.y = Eigen::Map<Eigen::VectorXd>(ys.data(), static_cast<Eigen::Index>(ys.size())).array() - res.reference;
     us.resize(ys.size(), us.empty() ? o.u0 : us.back());
     res.u = Eigen::Map<Eigen::VectorXd>(us.data(), static_cast<Eigen::Index>(us.size())).array() - o.u0;
@@ -327,14 +359,24 @@ RelayExperimentResult run_relay_experiment(SampleSource& source, const RelayPara
   auto measure = [&](double u, std::string& err) {
     try {
       const double y = source.step(u);
-      if (!std::isfinite(y)) {
-        err = "the source returned a non-finite output at t = " + fmt(static_cast<double>(ys.size()) * dt);
+      const double nominal = static_cast<double>(ts.size()) * dt;
+      const double st = source.time();
+      if (ts.empty() && std::isfinite(st)) t_first = st;
+      double t = std::isnan(st) ? nominal : st - t_first;
+      if (!std::isfinite(t) || (!ts.empty() && !(t > ts.back()))) {
+        err = "the source's sample time " + fmt(st) + " does not follow the previous sample's (" +
+              (ts.empty() ? std::string("none") : fmt(ts.back() + t_first)) + "): a device restart?";
         return false;
       }
+      if (!std::isfinite(y)) {
+        err = "the source returned a non-finite output at t = " + fmt(t);
+        return false;
+      }
+      ts.push_back(t);
       ys.push_back(y);
       if (y < o.y_min || y > o.y_max) {
         err = "saturation: the output " + fmt(y) + " left [" + fmt(o.y_min) + ", " + fmt(o.y_max) + "] at t = " +
-              fmt(static_cast<double>(ys.size() - 1) * dt);
+              fmt(t);
         return false;
       }
       return true;
@@ -403,7 +445,8 @@ RelayExperimentResult run_relay_experiment(SampleSource& source, const RelayPara
       last_check = n;
       Eigen::Map<const Eigen::VectorXd> ym(ys.data(), n - 1);
       Eigen::Map<const Eigen::VectorXd> um(us.data(), n - 1);
-      const LimitCycle q = analyze_limit_cycle(dt, um, ym, quick);
+      Eigen::Map<const Eigen::VectorXd> tm(ts.data(), n - 1);
+      const LimitCycle q = analyze_limit_cycle(tm, um, ym, quick);
       if (q.success) break;
     }
   }
@@ -414,7 +457,7 @@ RelayExperimentResult run_relay_experiment(SampleSource& source, const RelayPara
     return finish(false, "gain direction not detected: the output never moved by more than " + fmt(threshold) +
                              " within t_max");
   }
-  res.cycle = analyze_limit_cycle(dt, res.u, res.y, o.cycle);
+  res.cycle = analyze_limit_cycle(res.t, res.u, res.y, o.cycle);
   if (!res.cycle.success) {
     std::string why = res.cycle.message;
     if (switches == 0) why = "no oscillation: the relay never switched (" + why + ")";

@@ -102,7 +102,8 @@ class RelayResult:
         Why the experiment failed (no oscillation, saturation, chattering, time limit, source
         failure) or a summary.
     t, u, y : ndarray
-        Records: time ``k dt``, input deviation from ``u0`` (held on [t_k, t_k+1)) and output
+        Records: time (``k dt``, or a live source's ``time`` from its first sample), input
+        deviation from ``u0`` (held on [t_k, t_k+1)) and output
         deviation from ``reference`` (measured at t_k). Also ``time``, ``inputs``, ``outputs``.
     period, omega, amplitude : float
         Oscillation period, frequency and mean output half peak-to-peak over the analysed window.
@@ -129,10 +130,16 @@ class RelayResult:
         k omega and the complex Fourier coefficients (k = 0 is the mean).
     cycle_periods, cycle_amplitudes : ndarray
         Every detected cycle of the record.
+    overruns : int
+        Samples a live source with an ``overruns`` count (a board :class:`~fracpp.lab.Channel`)
+        took off its nominal period during the run. The record and its analysis are on the
+        source's own sample times (``source.time``, the device clock) when it has them, so a late
+        or missed period does not bend the result; the count says how regular the loop was.
     """
 
     def __init__(self, raw, relay):
         self.relay = relay
+        self.overruns = 0
         self.success = bool(raw["success"])
         self.message = raw["message"]
         self.dt = raw["dt"]
@@ -287,10 +294,14 @@ def relay_experiment(source, relay, dt=None, t_max=1000.0, min_periods=4, settle
             raise ValueError(f"dt ({dt}) differs from the source's dt ({sdt})")
         if noise:
             raise ValueError("noise applies to simulated plants only; a live source has its own")
+        before = getattr(source, "overruns", None)
         raw = _core.relay_experiment_source(
             source, sdt, relay._p, reference=math.nan if reference is None else float(reference),
             baseline_samples=10 if baseline_samples is None else int(baseline_samples), **common)
-        return RelayResult(raw, relay)
+        res = RelayResult(raw, relay)
+        if before is not None:
+            res.overruns = int(source.overruns) - int(before)
+        return res
     raise ValueError("source must be a SISO fracpp.Fotf or an object with dt and step(u)")
 
 
@@ -320,10 +331,13 @@ class LimitCycle:
         return f"LimitCycle(period={self.period:.6g}, |G|={abs(self.G):.6g}, n_periods={self.n_periods})"
 
 
-def analyze_limit_cycle(u, y, dt, min_periods=4, settle_periods=2, rtol=5e-3, n_harmonics=15, max_periods=200):
+def analyze_limit_cycle(u, y, dt=None, min_periods=4, settle_periods=2, rtol=5e-3, n_harmonics=15,
+                        max_periods=200, t=None):
     """Limit-cycle analysis of recorded samples (e.g. a relay test logged elsewhere).
 
-    ``u[k]`` is the input held on ``[k dt, (k+1) dt)``, ``y[k]`` the output measured at ``k dt``.
+    ``u[k]`` is the input held on ``[k dt, (k+1) dt)``, ``y[k]`` the output measured at ``k dt``;
+    or, with ``t`` (strictly increasing sampling instants, e.g. a device's timestamps of a loop
+    that ran late) instead of ``dt``, held on ``[t[k], t[k+1])`` and measured at ``t[k]``.
     Detects the sustained oscillation (cycles from the output's upward centre crossings; the most
     recent cycles whose periods, amplitudes and means agree within ``rtol``), then the harmonics
     over those whole periods: ``G = Y1 / U1``. Returns a :class:`LimitCycle` (``success=False``
@@ -333,6 +347,12 @@ def analyze_limit_cycle(u, y, dt, min_periods=4, settle_periods=2, rtol=5e-3, n_
     y = np.ascontiguousarray(y, dtype=float).reshape(-1)
     if u.shape != y.shape:
         raise ValueError(f"u and y must have the same length, got {u.size} and {y.size}")
-    c = _core.analyze_limit_cycle(float(dt), u, y, int(min_periods), int(settle_periods), float(rtol),
-                                  int(n_harmonics), int(max_periods))
-    return LimitCycle(c)
+    if (dt is None) == (t is None):
+        raise ValueError("give exactly one of dt (uniform samples) and t (sampling instants)")
+    opts = (int(min_periods), int(settle_periods), float(rtol), int(n_harmonics), int(max_periods))
+    if t is None:
+        return LimitCycle(_core.analyze_limit_cycle(float(dt), u, y, *opts))
+    t = np.ascontiguousarray(t, dtype=float).reshape(-1)
+    if t.shape != y.shape:
+        raise ValueError(f"t and y must have the same length, got {t.size} and {y.size}")
+    return LimitCycle(_core.analyze_limit_cycle_at(t, u, y, *opts))

@@ -135,16 +135,34 @@ class EmulatorProcess:
 
 
 class InProcessEmulator:
-    """``PeltierEmulator`` in this process (a C++ thread): gives access to ``true_model()``."""
+    """``PeltierEmulator`` in this process (a C++ thread): gives access to ``true_model()``.
 
-    def __init__(self, speed=1.0, seed=0, noise=True, faults=None, ambient_c=22.0):
+    With ``lockstep`` the device clock stands still until the host sleeps: :meth:`clock` and
+    :meth:`sleep` replace the wall clock of the :class:`Board` (``sleep(s)`` runs ``s * speed``
+    device seconds), so that a run is deterministic for a seed whatever the host's load.
+    """
+
+    def __init__(self, speed=1.0, seed=0, noise=True, faults=None, ambient_c=22.0,
+                 lockstep=False):
         self.speed = float(speed)
+        self.lockstep = bool(lockstep)
         self.emulator = _peltier.PeltierEmulator(speed=self.speed, seed=int(seed),
                                                  ambient_c=float(ambient_c), noise=bool(noise),
-                                                 faults=dict(faults) if faults else None)
+                                                 faults=dict(faults) if faults else None,
+                                                 lockstep=self.lockstep)
         self.path = self.emulator.start()
         self.command = (f"PeltierEmulator(speed={self.speed:g}, seed={int(seed)}, "
-                        f"noise={bool(noise)}, faults={faults or {}}) in process")
+                        f"noise={bool(noise)}, faults={faults or {}}"
+                        f"{', lockstep' if self.lockstep else ''}) in process")
+
+    def clock(self):
+        """Lockstep: the device time in wall-equivalent seconds (device s / speed)."""
+        return self.emulator.virtual_time / self.speed
+
+    def sleep(self, seconds):
+        """Lockstep: run ``seconds * speed`` of device time."""
+        if seconds > 0:
+            self.emulator.advance(seconds * self.speed)
 
     @property
     def running(self):
@@ -179,8 +197,10 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
         Emulator only: run ``PeltierEmulator`` in a thread of this process instead of the
         ``fracpp-peltier-emu`` subprocess (then ``board.true_model()`` is available).
     **emulator_options
-        ``seed``, ``noise``, ``faults`` (dict of fault-injection settings; ``ambient_c`` in
-        process) for the emulator.
+        ``seed``, ``noise``, ``faults`` (dict of fault-injection settings; ``ambient_c`` and
+        ``lockstep`` in process) for the emulator. ``lockstep=True``: the device clock advances
+        only while the host waits (see :class:`InProcessEmulator`); runs are then reproducible
+        for a seed, and as fast as the host can go.
 
     Returns
     -------
@@ -198,7 +218,11 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
     if not (math.isfinite(speed) and speed > 0):
         raise ValueError(f"speed must be a finite factor > 0, got {speed}")
     emu = None
+    if emulator_options.get("lockstep") and not (port == "emulator" and in_process):
+        raise ValueError("lockstep needs port='emulator' and in_process=True")
     if port == "emulator":
+        if not emulator_options.get("lockstep", True):
+            emulator_options.pop("lockstep")
         emu = (InProcessEmulator if in_process else EmulatorProcess)(speed=speed,
                                                                     **emulator_options)
         path = emu.path
@@ -223,6 +247,8 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
             emu.stop()
         raise
     try:
+        if getattr(emu, "lockstep", False):
+            return Board(client, speed=speed, emulator=emu, clock=emu.clock, sleep=emu.sleep)
         return Board(client, speed=speed, emulator=emu)
     except BaseException:
         client.close()
@@ -420,16 +446,18 @@ class Channel:
     ``step(u)`` sets input ``input`` to ``u`` (PWM counts; the other input held at ``hold``) with
     a lease, waits one period of device time and returns the object temperature of sensor
     ``output`` (degC) at its end: the sample-source contract of
-    :func:`fracpp.identify.relay_experiment`.
+    :func:`fracpp.identify.relay_experiment`, whose analysis runs on ``time``.
 
     Attributes
     ----------
     dt : float
         Sample period in device seconds.
     time : float
-        Device seconds since the first step.
+        Device seconds of the last sample since the first one (the device's clock: true even
+        when the host was late).
     overruns : int
-        Steps whose period the host missed (the output then comes from a longer interval).
+        Samples that came more than a quarter period (device clock) off one period after the
+        previous one: the host missed or was late for that period (or the device restarted).
     samples : list
         Every sample taken (also recorded to ``historian`` if given).
     """
@@ -455,7 +483,7 @@ class Channel:
         self.overruns = 0
         self.samples = []
         self.inputs = []
-        self._next = None
+        self._next = self._last = None
         self._t0_ms = None
 
     def _u(self, u):
@@ -468,12 +496,16 @@ class Channel:
         us = self._u(self.hold[self.input] if u is None else u)
         s = self.board.set_and_read(us[0], us[1], self.lease_ms)
         self._record(s, us)
-        self._next = self.board.clock() + self.dt / self.board.speed
+        self._last = self.board.clock()
+        self._next = self._last + self.dt / self.board.speed
         return float(np.asarray(s.object_c)[self.output])
 
     def _record(self, s, us):
         if self._t0_ms is None:
             self._t0_ms = int(s.device_time_ms)
+        elif abs((int(s.device_time_ms) - int(self.samples[-1].device_time_ms)) / 1000.0
+                 - self.dt) > 0.25 * self.dt:
+            self.overruns += 1
         self.time = (int(s.device_time_ms) - self._t0_ms) / 1000.0
         self.samples.append(s)
         self.inputs.append(us)
@@ -487,15 +519,18 @@ class Channel:
         Tw = self.dt / self.board.speed
         clock = self.board.clock
         if self._next is None:
-            self._next = clock() + Tw
+            self._last = clock()
+            self._next = self._last + Tw
         self.board.set_out(us[0], us[1], self.lease_ms)
+        if self._next - self._last < 0.5 * Tw:
+            # the last sample came more than half a period late: a new grid one period after it
+            # (keeping the old one would end this period a moment after the late sample)
+            self._next = self._last + Tw
         now = clock()
         if now < self._next:
             self.board.sleep(self._next - now)
-        elif now - self._next >= Tw:
-            self.overruns += 1
-            self._next = now  # re-anchor: keep periods nominal from here on
         s = self.board.sample()
+        self._last = clock()
         self._next += Tw
         self._record(s, us)
         return float(np.asarray(s.object_c)[self.output])

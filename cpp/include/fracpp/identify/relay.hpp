@@ -108,6 +108,11 @@ class SampleSource {
   virtual ~SampleSource() = default;
   virtual double dt() const = 0;
   virtual double step(double u) = 0;
+  /// Time of the sample the last step() returned, on the source's own clock (a device's), or
+  /// NaN when the samples are exactly dt apart. A live loop whose host is late or misses a
+  /// period reports the true sampling instants here; the experiment then analyses the record
+  /// on them instead of on the nominal grid k dt.
+  virtual double time() const { return std::numeric_limits<double>::quiet_NaN(); }
 };
 
 /// Exact simulation of a SISO Fotf with input delay, starting at rest, driven by a zero-order
@@ -192,6 +197,13 @@ LimitCycle analyze_limit_cycle(double dt, const Eigen::Ref<const Eigen::VectorXd
                                const Eigen::Ref<const Eigen::VectorXd>& y,
                                const LimitCycleOptions& options = {});
 
+/// The same on sampling instants t (strictly increasing, not necessarily uniform: a loaded host
+/// samples late or misses periods): u_k held on [t_k, t_{k+1}), y_k measured at t_k, y linear
+/// between samples; the sampled-switching tolerance uses the mean spacing.
+LimitCycle analyze_limit_cycle(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<const Eigen::VectorXd>& u,
+                               const Eigen::Ref<const Eigen::VectorXd>& y,
+                               const LimitCycleOptions& options = {});
+
 /// Options of run_relay_experiment().
 struct RelayExperimentOptions {
   double t_max = 1000.0;         ///< time limit (s)
@@ -219,7 +231,9 @@ struct RelayExperimentResult {
   RelayParameters relay;
   double dt = 0.0, u0 = 0.0, reference = 0.0;
   int sign = 1;
-  Eigen::VectorXd t, u, y;            ///< u - u0 and y - reference
+  /// Sampling instants from 0 (k dt, or the source's time() from the first sample), u - u0 and
+  /// y - reference.
+  Eigen::VectorXd t, u, y;
   LimitCycle cycle;
   std::complex<double> df_estimate;   ///< -1/N(A, omega) (process point by describing function)
   double df_phase = 0.0;              ///< dissertation's phase of the variant

@@ -157,7 +157,8 @@ void bind_identify_relay(py::module_& m) {
       .def_readonly("noise_level", &LimitCycle::noise_level)
       .def_readonly("cycle_periods", &LimitCycle::cycle_periods)
       .def_readonly("cycle_amplitudes", &LimitCycle::cycle_amplitudes)
-      .def_readonly("n_cycles", &LimitCycle::n_cycles);
+      .def_readonly("n_cycles", &LimitCycle::n_cycles)
+      .def_readonly("mean_drift", &LimitCycle::mean_drift);
 
   m.def(
       "analyze_limit_cycle",

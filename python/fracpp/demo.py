@@ -26,7 +26,7 @@ def _figure():
 
 
 #: Device-to-wall time factor of the demo's emulator run (declared in the report).
-DEMO_SPEED = 50.0
+DEMO_SPEED = 100.0
 
 
 def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,

@@ -23,7 +23,6 @@ def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
 
     In lockstep (the device clock advances only while the host waits) the run does not depend
     on how loaded this machine is; the real-time path is `make demo`'s and the host tests'."""
-    import numpy as np
 
     import fracpp.lab as lab
     from fracpp.lab.workflow import DEFAULT_RELAY, platform_workflow
@@ -36,12 +35,9 @@ def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
     assert res.success, res.message
     e = res.identification.elements[0][0]
     p = e.parameters
-    # K comes from the last tenth of a 100 s step to u0: the true step response there is
-    # K (1 - E_alpha(-t^alpha / T)) (Mittag-Leffler closed form), short of K by its tail
-    t = np.linspace(90.0, 100.0, 21)
-    expected = true["gain"] * np.mean(
-        1 - fracpp.mittag_leffler(-(t ** true["alpha"]) / true["time_constant"], true["alpha"]))
-    assert p["K"] == pytest.approx(expected, rel=0.04)
+    # K comes from an FOPDT fitted to the 100 s step to u0 (the step's last tenth alone would be
+    # K (1 - E_alpha(-t^alpha / T)) there, 15 % short of K)
+    assert p["K"] == pytest.approx(true["gain"], rel=0.02)
     assert abs(p["alpha"] - true["alpha"]) <= 0.1
     # the measured frequency points are the true element's magnitude there (the sensor filter
     # 1/(0.2 s + 1) costs under 1 % at these frequencies). The hysteresis relay's point (about 21

@@ -82,6 +82,7 @@ def test_table51_integer_plant_every_variant_and_refinement():
     assert rb.dc_gain == pytest.approx(12.8, rel=0.005)
     f = fopdt_from_relays(results + [rb], alpha=1)
     assert f.success and not f.refined
+    assert "unreliable" not in f.message and "unchecked" not in f.message  # converged here
     assert f.K == pytest.approx(12.8, rel=0.005)
     assert f.T == pytest.approx(16.7, rel=0.02)
     assert f.L == pytest.approx(1.0, rel=0.02)
@@ -124,6 +125,12 @@ def test_table53_fo_plant_four_parameters(noise):
     assert f0.T == pytest.approx(16.7, rel=tol)
     assert f0.alpha == pytest.approx(0.5, rel=tol)
     assert f0.L == pytest.approx(1.0, rel=tol)
+    # Shen's ratio around this FO plant has not converged within the experiment (the mean of
+    # the cycle settles like a power of time): far from the true K, and the direct solution
+    # says so
+    direct = fopdt_from_relays(res)
+    assert abs(direct.shen_gain / 12.8 - 1) > 0.1
+    assert "unreliable" in direct.message
     # all four from the experiments alone (K refined from Shen's ratio)
     f = fopdt_from_relays(res, refine=True)
     assert f.success, f.message

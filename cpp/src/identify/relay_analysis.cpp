@@ -269,7 +269,7 @@ LimitCycle analyze_limit_cycle(const Eigen::Ref<const Eigen::VectorXd>& t, const
   Y(0) /= len;
   U.tail(K) *= 2.0 / len;
   Y.tail(K) *= 2.0 / len;
-  if (count >= 2 && o.detrend) {
+  if (count >= 2) {
     // A slow drift of the operating point (the long memory of FO plants) leaks into the
     // harmonics; its linear part, slope from the means of the first and last period (exact for
     // the periodic part), is removed analytically: over whole periods
@@ -288,9 +288,10 @@ LimitCycle analyze_limit_cycle(const Eigen::Ref<const Eigen::VectorXd>& t, const
     double u_first, y_first, u_last, y_last;
     means(ta, ta + r.period, u_first, y_first);
     means(tb - r.period, tb, u_last, y_last);
+    r.mean_drift = y_last - y_first;
     const double span = tb - ta - r.period;
     const double bu = (u_last - u_first) / span, by = (y_last - y_first) / span;
-    for (int k = 1; k <= K; ++k) {
+    for (int k = 1; o.detrend && k <= K; ++k) {
       const cd f = cd(0.0, 2.0) * std::polar(1.0, -k * w * ta) / (k * w);
       U(k) -= bu * f;
       Y(k) -= by * f;

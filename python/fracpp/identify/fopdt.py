@@ -65,6 +65,18 @@ class FopdtResult:
                 f"refined={self.refined})")
 
 
+#: Largest change of a biased cycle's mean output across the analysed window, relative to the
+#: mean, for which Shen's ratio is taken as converged (beyond it fopdt_from_relays warns).
+SHEN_DRIFT_LIMIT = 0.02
+
+
+def _relative_drift(r):
+    """|mean_drift| / |mean(y)| of a biased relay result (inf when the mean is 0; NaN when the
+    window has one period: then nothing is known)."""
+    mean_y = abs(float(np.real(r.y_harmonics[0]))) if r.y_harmonics.size else 0.0
+    return abs(r.mean_drift) / mean_y if mean_y > 0 else math.inf
+
+
 def _failure(message):
     est = _core.FopdtEstimate()
     est.success = False
@@ -129,8 +141,18 @@ def fopdt_from_relays(*results, K=None, alpha=None, refine=False, n_harmonics=1,
     biased = [r for r in results if r.relay.kind == "biased"]
     others = [r for r in results if r.relay.kind != "biased"]
     shen = float(np.mean([r.dc_gain for r in biased])) if biased else None
-    if K is None:
+    warning = ""
+    if K is None and shen is not None:
         K = shen
+        drift = max(_relative_drift(r) for r in biased)
+        if math.isnan(drift):
+            warning = ("; K from Shen's ratio (eq. 3.69) over single-period windows: its "
+                       "convergence is unchecked")
+        elif drift > SHEN_DRIFT_LIMIT:
+            warning = (f"; K from Shen's ratio (eq. 3.69) is unreliable: the biased cycles' mean "
+                       f"output still moved by {100 * drift:.2g} % of itself across the analysed "
+                       "window (the mean around an FO plant settles like a power of time); pass "
+                       "K from a step, or refine=True")
     fixed = 0.0 if alpha is None else float(alpha)
     need = 1 if fixed else 2
     if len(others) < need:
@@ -142,7 +164,7 @@ def fopdt_from_relays(*results, K=None, alpha=None, refine=False, n_harmonics=1,
     w = [r.omega for r in others]
     g = [r.G for r in others]
     est = _core.fopdt_from_points(float(K), w, g, fixed)
-    first = FopdtResult(est, shen_gain=shen)
+    first = FopdtResult(est, shen_gain=shen, message=est.message + warning)
     if not refine:
         return first
     start = est

@@ -120,6 +120,10 @@ class RelayResult:
     dc_gain : float
         Mean(y) / mean(u) over whole periods (Shen's ratio, eq. 3.69; meaningful for the biased
         relay).
+    mean_drift : float
+        Mean(y) over the window's last period minus over its first (NaN for one period). Around
+        a fractional-order plant the mean settles like a power of time: a drift that is not
+        small against mean(y) means Shen's ratio has not converged.
     distortion, u_distortion : float
         Harmonic distortion of y and u (sqrt(sum_k>=2 |c_k|^2) / |c_1|).
     n_periods : int
@@ -170,6 +174,7 @@ class RelayResult:
         self.u_distortion = c.u_distortion if ok else nan
         self.n_periods = c.n_periods
         self.noise_level = c.noise_level
+        self.mean_drift = c.mean_drift if ok else nan
         self.u_harmonics = np.asarray(c.u_harmonics)
         self.y_harmonics = np.asarray(c.y_harmonics)
         self.harmonic_omega = np.arange(self.u_harmonics.size) * (c.omega if ok else nan)
@@ -308,15 +313,15 @@ def relay_experiment(source, relay, dt=None, t_max=1000.0, min_periods=4, settle
 class LimitCycle:
     """Result of :func:`analyze_limit_cycle`: ``success``, ``message``, ``period``, ``omega``,
     ``n_periods``, ``window``, ``amplitude``, ``u_amplitude``, ``G`` (Y1 / U1), ``u_harmonics``,
-    ``y_harmonics``, ``distortion``, ``u_distortion``, ``noise_level``, ``cycle_periods``,
-    ``cycle_amplitudes`` (see :class:`RelayResult`)."""
+    ``y_harmonics``, ``distortion``, ``u_distortion``, ``noise_level``, ``mean_drift``,
+    ``cycle_periods``, ``cycle_amplitudes`` (see :class:`RelayResult`)."""
 
     def __init__(self, c):
         self._cycle = c
         self.success = bool(c.success)
         self.message = c.message
         for name in ("period", "omega", "n_periods", "amplitude", "u_amplitude", "distortion", "u_distortion",
-                     "noise_level"):
+                     "noise_level", "mean_drift"):
             setattr(self, name, getattr(c, name))
         self.window = (c.t_start, c.t_end)
         self.G = complex(c.g) if self.success else complex(math.nan, math.nan)

@@ -43,6 +43,24 @@ class PlatformElement:
     static_gain: float = float("nan")
     shen_gain: float = float("nan")
     hysteresis: float = float("nan")
+    step_fit: object = None
+
+
+def _fit_step(source, ys, times, t_start, u0):
+    """FOPDT fit (:func:`fracpp.identify.fit_fopdt`) of the step from rest to ``u0``: the output
+    deviations ``ys`` at the source's sample times (device clock, resampled onto the nominal
+    grid) or, without them, at ``k dt``. Returns the FitResult, per PWM count."""
+    from ..identify import fit_fopdt
+
+    n = len(ys)
+    dt = float(source.dt)
+    if t_start is not None and None not in times:
+        t_rel = np.asarray(times, dtype=float) - float(t_start)
+    else:
+        t_rel = dt * np.arange(1, n + 1)
+    t_u = dt * np.arange(n + 1)
+    y_u = np.interp(t_u, np.r_[0.0, t_rel], np.r_[0.0, np.asarray(ys, dtype=float)])
+    return fit_fopdt(t_u, y_u / u0)
 
 
 def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2,
@@ -53,7 +71,10 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     3.71-3.72 / 3.68 (section 3.3.3).
 
     The plate starts at rest (outputs off). ``baseline`` s at u = 0, then ``precondition`` s at
-    ``u0``: ``K = (y(u0) - y(0)) / u0`` from the last tenth of it (the steady-state step response).
+    ``u0``: K is the gain of an FOPDT fitted to that step (:func:`fracpp.identify.fit_fopdt`,
+    eq. 3.33's ISE). The step's last tenth alone, ``(y(u0) - y(0)) / u0``, falls short of the
+    steady state by the FO tail (1 - E_alpha(-t^alpha / T) approaches 1 like t^-alpha: 5 % short
+    after 300 s on the emulated plate); it is the fallback when the fit fails, and reported.
     Shen's ratio of the biased relay (eq. 3.69) is reported next to it: around a process that
     the relay holds at its reference with a short delay, mean(u) over a cycle is close to zero
     and the ratio is ill-conditioned, so the step's K is the one used. With ``refine`` the
@@ -66,10 +87,16 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
 
     n0 = max(int(round(baseline / source.dt)), 2)
     y0 = float(np.mean([source.step(0.0) for _ in range(n0)]))
+    t_start = getattr(source, "time", None)
     n1 = max(int(round(precondition / source.dt)), 10)
-    ys = np.array([source.step(u0) for _ in range(n1)])
-    K = (float(np.mean(ys[-max(n1 // 10, 1):])) - y0) / u0
-    eps = float(np.clip(hysteresis_fraction * abs(K) * amplitude, 0.25, 1.0))
+    ys, times = np.empty(n1), []
+    for k in range(n1):
+        ys[k] = source.step(u0)
+        times.append(getattr(source, "time", None))
+    K_tail = (float(np.mean(ys[-max(n1 // 10, 1):])) - y0) / u0
+    # the relays follow at once (in real time a pause would let the lease lapse and the plate
+    # drift); the hysteresis needs only a rough K, the step is fitted afterwards
+    eps = float(np.clip(hysteresis_fraction * abs(K_tail) * amplitude, 0.25, 1.0))
     runs = [Relay("biased", amplitude=amplitude, bias=bias, hysteresis=eps),
             Relay("hysteresis", amplitude=amplitude, hysteresis=eps),
             Relay("fo_integrator", amplitude=amplitude, alpha=alpha, hysteresis=eps)]
@@ -79,7 +106,17 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
         experiments.append(r)
         if not r.success:
             return PlatformElement(output, input, False, f"{relay.kind} relay: {r.message}", None,
-                                   experiments, K, float("nan"), eps)
+                                   experiments, K_tail, float("nan"), eps)
+    step = _fit_step(source, ys - y0, times, t_start, u0)
+    if step.success:
+        K = float(step.params["K"])
+        k_note = (f"K {K:.4g} from the FOPDT fit of the step to u0 = {u0:g} (its T "
+                  f"{step.params['T']:.3g}, alpha {step.params['alpha']:.3g}, L "
+                  f"{step.params['L']:.3g}; the step's last tenth gives {K_tail:.4g})")
+    else:
+        K = K_tail
+        k_note = (f"K {K:.4g} from the last tenth of the step to u0 = {u0:g} (the step fit "
+                  f"failed: {step.message})")
     fit = fopdt_from_relays(*experiments, K=K, refine=refine)
     note = ""
     if not fit.success and not refine:
@@ -88,10 +125,9 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
         note = f" (direct solution failed: {fit.message}; refined on the limit cycles)"
         fit = fopdt_from_relays(*experiments, K=K, refine=True)
     shen = float(experiments[0].dc_gain)
-    msg = (f"{fit.message}{note}; K {K:.4g} from the step to u0 = {u0:g} (Shen's ratio "
-           f"{shen:.3g}); hysteresis {eps:.3g} degC")
+    msg = f"{fit.message}{note}; {k_note}; Shen's ratio {shen:.3g}; hysteresis {eps:.3g} degC"
     return PlatformElement(output, input, bool(fit.success), msg, fit.model,
-                           experiments + [fit], K, shen, eps)
+                           experiments + [fit], K, shen, eps, step)
 
 
 @dataclass
@@ -248,7 +284,7 @@ def _params_rows(ident, truth):
 
 
 def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
-                      ambient_duration=30.0, settle=300.0, relay=None, progress=None,
+                      ambient_duration=30.0, settle=1200.0, relay=None, progress=None,
                       title="fracpp: section-7.1 identification workflow on the Peltier platform"):
     """Run the section-7.1 workflow on a connected board/emulator and write the report.
 
@@ -262,7 +298,10 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
     period : float
         Sample period of the relay loops (device s).
     settle : float
-        Device seconds with the outputs off between elements.
+        Device seconds with the outputs off between elements. Every element's step starts from
+        rest: the plate's FO memory relaxes like t^-alpha, and after 300 s the residue of a
+        diagonal element's experiment still biases the next off-diagonal K by 11-12 % on the
+        emulated plate; after 1200 s by under 2 %.
     relay : dict, optional
         Options of :func:`fracpp.identify.mimo.relay_element` (default :data:`DEFAULT_RELAY`).
 
@@ -305,8 +344,9 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
                           progress=lambda d, n, txt: say(f"element {min(d + 1, n)}/{n}: {txt}"))
     truth = true_elements(board.true_model(), outputs, inputs, direction="heating")
     rep.h2("2. Relay tests and FOPDT models of the elements")
-    rep.p("Each element y_i <- u_j, from rest: the step to the operating point u0 gives the "
-          "static gain K; a biased relay (Shen's ratio, eq. 3.69, reported beside it), a relay "
+    rep.p("Each element y_i <- u_j, from rest: an FOPDT fitted to the step to the operating "
+          "point u0 gives the static gain K (the step's end alone is short of the steady state "
+          "by the FO tail); a biased relay (Shen's ratio, eq. 3.69, reported beside it), a relay "
           "with hysteresis and the FO-integrator relay 1/s^alpha give two frequency points (exact "
           "first harmonics over whole periods); T and alpha from eqs. 3.71-3.72 and L from eq. "
           f"3.68. Settings: {opts}; sample period {period:g} s. The true elements are the "

@@ -180,6 +180,9 @@ struct LimitCycle {
   double distortion = 0.0;            ///< sqrt(sum_{k>=2} |Y_k|^2) / |Y_1|
   double u_distortion = 0.0;
   double noise_level = 0.0;           ///< robust estimate of the output noise standard deviation
+  /// mean(y) over the window's last period minus over its first (NaN for a one-period window):
+  /// a mean still moving (the slow settling of an FO plant) makes Shen's ratio unreliable.
+  double mean_drift = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd cycle_periods, cycle_amplitudes;  ///< every detected cycle (whole record)
   int n_cycles = 0;
 };

@@ -413,6 +413,12 @@ void bind_peltier_host(py::module_& m) {
         d["sensor_mix"] = mix;
         d["ambient_c"] = o.ambient_c;
         d["dt"] = o.plant.dt;
+        py::dict sensor;  // what the sensors add between a zone and its reading
+        sensor["filter_tau_s"] = o.sensors.filter_tau_s;
+        sensor["latency_s"] = o.sensors.latency_s;
+        sensor["noise_c"] = o.noise ? o.sensors.noise_c : 0.0;
+        sensor["quantum_c"] = o.sensors.quantum_c;
+        d["sensor"] = sensor;
         d["units"] = "degC per PWM count; time constants in s^alpha; device time in s";
         return d;
       })

@@ -1,4 +1,7 @@
 """The showcase behind `make demo` runs end to end and writes real PNG figures."""
+import cmath
+import math
+
 import pytest
 
 import fracpp
@@ -31,7 +34,8 @@ def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
         res = platform_workflow(board, tmp_path, inputs=(0,), outputs=(0,), ambient_duration=10.0,
                                 settle=0.0, relay=dict(DEFAULT_RELAY, precondition=100.0,
                                                        t_max=300.0))
-        true = board.true_model()["heating"][0][0]
+        model = board.true_model()
+    true = model["heating"][0][0]
     assert res.success, res.message
     e = res.identification.elements[0][0]
     p = e.parameters
@@ -39,13 +43,18 @@ def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
     # K (1 - E_alpha(-t^alpha / T)) there, 15 % short of K)
     assert p["K"] == pytest.approx(true["gain"], rel=0.02)
     assert abs(p["alpha"] - true["alpha"]) <= 0.1
-    # the measured frequency points are the true element's magnitude there (the sensor filter
-    # 1/(0.2 s + 1) costs under 1 % at these frequencies). The hysteresis relay's point (about 21
+    # the measured frequency points are the true element's as its sensor sees it (first-order
+    # filter, read latency: true_model()["sensor"]). The hysteresis relay's point (about 21
     # samples a period, its switching quantised to them, 0.02 K sensor steps) scatters with the
-    # seed: over seeds 0-7 by 1.4 % (sd), at most 3.0 %; the FO-integrator relay's by 0.3 %.
+    # seed: over seeds 0-7 |G| by 1.5 % (sd), at most 2.3 %, arg G at most 0.63 deg; the
+    # FO-integrator relay's |G| at most 0.65 %, arg G 0.75 deg.
+    sensor = model["sensor"]
     G = fracpp.Fotf([true["gain"]], [0.0], [true["time_constant"], 1.0], [true["alpha"], 0.0])
-    for x, rel in zip(e.experiments[1:3], (0.04, 0.01)):
-        assert abs(x.G) == pytest.approx(abs(G(1j * x.omega)), rel=rel)
+    for x, rel in zip(e.experiments[1:3], (0.04, 0.015)):
+        s = 1j * x.omega
+        g = G(s) * cmath.exp(-sensor["latency_s"] * s) / (sensor["filter_tau_s"] * s + 1)
+        assert abs(x.G) == pytest.approx(abs(g), rel=rel)
+        assert abs(math.degrees(cmath.phase(x.G / g))) < 1.5
     md = res.report_md.read_text()
     assert "| y0 <- u1 |" in md and "Relative gain array" in md
     assert res.report_html.read_text().startswith("<!DOCTYPE html>")

@@ -178,7 +178,9 @@ def true_elements(true_model, outputs, inputs, direction="heating"):
         return None
 
 
-def _points_rows(ident, truth):
+def _points_rows(ident, truth, sensor=None):
+    """Relay points next to the true element there, as the sensor sees it when ``sensor``
+    (``true_model()['sensor']``) is known: times 1/(tau s + 1) e^{-latency s}."""
     rows = []
     for a, r in enumerate(ident.elements):
         for b, e in enumerate(r):
@@ -189,7 +191,10 @@ def _points_rows(ident, truth):
                 row = [f"y{e.output} <- u{e.input + 1}", x.relay.kind, x.omega, abs(g),
                        float(np.degrees(np.angle(g)))]
                 if truth is not None:
-                    gt = truth[a, b](1j * x.omega)
+                    s = 1j * x.omega
+                    gt = truth[a, b](s)
+                    if sensor:
+                        gt *= np.exp(-sensor["latency_s"] * s) / (sensor["filter_tau_s"] * s + 1)
                     row += [abs(gt), float(np.degrees(np.angle(gt)))]
                 rows.append(row)
     return rows
@@ -354,10 +359,12 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
           "filter and read latency appear in the identified L. " + ident.message)
     rep.table(["element", "K", "K true", "T", "T true", "alpha", "alpha true", "L", "L true",
                "status"], _params_rows(ident, truth))
-    rep.p("Measured frequency points (exact first harmonics) next to the true element there; "
-          "the phase difference is the sensor filter and latency (0.2 s, 0.05 s) and sampling.")
+    sensor = (board.true_model() or {}).get("sensor")
+    rep.p("Measured frequency points (exact first harmonics) next to the true element there"
+          + (f", as the sensor sees it (its filter 1/({sensor['filter_tau_s']:g} s + 1) and read "
+             f"latency {sensor['latency_s']:g} s)" if sensor else "") + ".")
     rep.table(["element", "relay", "omega (rad/s)", "|G|", "arg G (deg)", "|G| true",
-               "arg G true (deg)"], _points_rows(ident, truth))
+               "arg G true (deg)"], _points_rows(ident, truth, sensor))
     for row in ident.elements:
         for e in row:
             if e.source is not None and hasattr(e.source, "data"):

@@ -255,16 +255,17 @@ void bind_identify_relay(py::module_& m) {
   m.def(
       "refine_fopdt",
       [](const FopdtEstimate& initial, const std::vector<LimitCycle>& cycles, const std::vector<bool>& biased,
-         double fixed_alpha, int max_evaluations, int n_harmonics, bool use_dc) {
+         double fixed_alpha, int max_evaluations, int n_harmonics, bool use_dc, bool fixed_K) {
         FopdtRefineOptions o;
         o.fixed_alpha = fixed_alpha;
+        o.fixed_K = fixed_K;
         o.max_evaluations = max_evaluations;
         o.n_harmonics = n_harmonics;
         o.use_dc = use_dc;
         return refine_fopdt(initial, cycles, biased, o);
       },
       py::arg("initial"), py::arg("cycles"), py::arg("biased"), py::arg("fixed_alpha"), py::arg("max_evaluations"),
-      py::arg("n_harmonics"), py::arg("use_dc"));
+      py::arg("n_harmonics"), py::arg("use_dc"), py::arg("fixed_K") = false);
 
   m.def(
       "fopdt_response",

@@ -271,6 +271,16 @@ TEST(RelayExperiment, Table53FoPlantFourParameters) {
   EXPECT_NEAR(rf.T, 16.7, 0.01 * 16.7);
   EXPECT_NEAR(rf.alpha, 0.5, 0.01 * 0.5);
   EXPECT_NEAR(rf.L, 1.0, 0.01);
+  // K held at a known value (a step test's): T, alpha, L alone from the same poor start
+  fracpp::FopdtEstimate known = start;
+  known.K = 12.8;
+  o.fixed_K = true;
+  const auto rk = fracpp::refine_fopdt(known, cycles, std::vector<bool>(cycles.size(), false), o);
+  ASSERT_TRUE(rk.success) << rk.message;
+  EXPECT_EQ(rk.K, 12.8);
+  EXPECT_NEAR(rk.T, 16.7, 0.005 * 16.7);
+  EXPECT_NEAR(rk.alpha, 0.5, 0.005 * 0.5);
+  EXPECT_NEAR(rk.L, 1.0, 0.005);
 }
 
 TEST(RelayExperiment, FailuresAreResults) {

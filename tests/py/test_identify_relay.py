@@ -131,6 +131,13 @@ def test_table53_fo_plant_four_parameters(noise):
     direct = fopdt_from_relays(res)
     assert abs(direct.shen_gain / 12.8 - 1) > 0.1
     assert "unreliable" in direct.message
+    # K known (a step test's), held: T, alpha, L refined on the cycles
+    fk = fopdt_from_relays(res, K=12.8, refine=True, refine_K=False)
+    assert fk.success and fk.refined and fk.K == 12.8, fk.message
+    for value, truth in ((fk.T, 16.7), (fk.alpha, 0.5), (fk.L, 1.0)):
+        assert value == pytest.approx(truth, rel=tol)
+    with pytest.raises(ValueError, match="refine_K=False needs K"):
+        fopdt_from_relays(res[:2], refine=True, refine_K=False)
     # all four from the experiments alone (K refined from Shen's ratio)
     f = fopdt_from_relays(res, refine=True)
     assert f.success, f.message

@@ -266,11 +266,13 @@ FopdtEstimate refine_fopdt(const FopdtEstimate& initial, const std::vector<Limit
 
   FopdtEstimate r = initial;
   int evals = 0;
+  // x = [log |K| (unless fixed_K), log T, alpha (unless fixed), L]
+  const std::size_t iT = o.fixed_K ? 0 : 1, iL = iT + (fix ? 1 : 2);
   auto unpack = [&](const std::vector<double>& x, double& K, double& T, double& a, double& L) {
-    K = sgn * std::exp(x[0]);
-    T = std::exp(x[1]);
-    a = fix ? o.fixed_alpha : x[2];
-    L = x[fix ? 2 : 3];
+    K = o.fixed_K ? initial.K : sgn * std::exp(x[0]);
+    T = std::exp(x[iT]);
+    a = fix ? o.fixed_alpha : x[iT + 1];
+    L = x[iL];
   };
   auto cost = [&](const std::vector<double>& x) {
     ++evals;
@@ -282,18 +284,17 @@ FopdtEstimate refine_fopdt(const FopdtEstimate& initial, const std::vector<Limit
     return s;
   };
   const double a0 = fix ? o.fixed_alpha : std::clamp(initial.alpha, 0.03, 1.97);
-  std::vector<double> x = {std::log(std::abs(initial.K)), std::log(initial.T)};
-  std::vector<double> lb = {x[0] - std::log(10.0), x[1] - std::log(10.0)};
-  std::vector<double> ub = {x[0] + std::log(10.0), x[1] + std::log(10.0)};
-  if (!fix) {
-    x.push_back(a0);
-    lb.push_back(0.02);
-    ub.push_back(1.98);
-  }
+  std::vector<double> x, lb, ub;
+  const auto add = [&](double v, double lo, double hi) {
+    x.push_back(v);
+    lb.push_back(lo);
+    ub.push_back(hi);
+  };
+  if (!o.fixed_K) add(std::log(std::abs(initial.K)), std::log(std::abs(initial.K) / 10.0), std::log(std::abs(initial.K) * 10.0));
+  add(std::log(initial.T), std::log(initial.T / 10.0), std::log(initial.T * 10.0));
+  if (!fix) add(a0, 0.02, 1.98);
   const double lmax = 3.0 * std::max(0.0, initial.L) + 5.0 * pmax / (2.0 * kPi);
-  x.push_back(std::clamp(initial.L, 0.0, lmax));
-  lb.push_back(0.0);
-  ub.push_back(lmax);
+  add(std::clamp(initial.L, 0.0, lmax), 0.0, lmax);
   nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(x.size()));
   opt.set_lower_bounds(lb);
   opt.set_upper_bounds(ub);

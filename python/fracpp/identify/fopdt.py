@@ -100,7 +100,7 @@ def fopdt_from_points(K, omega, G, alpha=None):
 
 
 def fopdt_from_relays(*results, K=None, alpha=None, refine=False, n_harmonics=1, use_dc=False,
-                      max_evaluations=4000):
+                      max_evaluations=4000, refine_K=True):
     """Combine relay experiments into an FOPDT model ``K e^{-L s} / (T s^alpha + 1)``.
 
     Parameters
@@ -119,6 +119,9 @@ def fopdt_from_relays(*results, K=None, alpha=None, refine=False, n_harmonics=1,
     n_harmonics : int
         Harmonics of each cycle used by the refinement (1: the fundamentals, the most accurately
         measured).
+    refine_K : bool
+        With ``refine``: also fit K (default). False keeps the given ``K`` (from a step test,
+        say), when the limit cycles condition it poorly.
     use_dc : bool
         Also fit the biased cycles' mean values (y0 = K u0). Off by default: the mean of a limit
         cycle around a fractional-order plant settles only as a power of time.
@@ -157,6 +160,8 @@ def fopdt_from_relays(*results, K=None, alpha=None, refine=False, n_harmonics=1,
     need = 1 if fixed else 2
     if len(others) < need:
         return _failure(f"need {need} non-biased experiment(s) for the frequency points, got {len(others)}")
+    if K is None and refine and not refine_K:
+        raise ValueError("refine_K=False needs K (given, or from a biased relay)")
     if K is None:
         if not refine:
             return _failure("K unknown: add a biased-relay experiment, pass K, or use refine=True")
@@ -177,5 +182,6 @@ def fopdt_from_relays(*results, K=None, alpha=None, refine=False, n_harmonics=1,
         start.L = 0.0
     cycles = [r._cycle for r in results]
     flags = [r.relay.kind == "biased" for r in results]
-    ref = _core.refine_fopdt(start, cycles, flags, fixed, int(max_evaluations), int(n_harmonics), bool(use_dc))
+    ref = _core.refine_fopdt(start, cycles, flags, fixed, int(max_evaluations), int(n_harmonics),
+                             bool(use_dc), fixed_K=not refine_K)
     return FopdtResult(ref, initial=first, shen_gain=shen)

@@ -120,10 +120,11 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     fit = fopdt_from_relays(*experiments, K=K, refine=refine)
     note = ""
     if not fit.success and not refine:
-        # e.g. a slightly negative L from eq. 3.68 on a weak, noisy element: fit the recorded
-        # limit cycles instead (bounded, L >= 0), starting from the step's K
-        note = f" (direct solution failed: {fit.message}; refined on the limit cycles)"
-        fit = fopdt_from_relays(*experiments, K=K, refine=True)
+        # e.g. a slightly negative L from eq. 3.68 on a weak, noisy element: fit T, alpha, L to
+        # the recorded limit cycles instead (bounded, L >= 0) with the step's K, which the
+        # weak cycles of an off-diagonal element condition poorly (freed, it drifted 38 % off)
+        note = f" (direct solution failed: {fit.message}; refined on the limit cycles, K held)"
+        fit = fopdt_from_relays(*experiments, K=K, refine=True, refine_K=False)
     shen = float(experiments[0].dc_gain)
     msg = f"{fit.message}{note}; {k_note}; Shen's ratio {shen:.3g}; hysteresis {eps:.3g} degC"
     return PlatformElement(output, input, bool(fit.success), msg, fit.model,

@@ -57,6 +57,7 @@ FopdtEstimate fopdt_from_points(double K, const std::vector<FrequencyPoint>& poi
 /// Options of refine_fopdt().
 struct FopdtRefineOptions {
   double fixed_alpha = 0.0;   ///< > 0: keep alpha fixed
+  bool fixed_K = false;       ///< keep K at the initial value (e.g. from a step test)
   int max_evaluations = 4000;
   double xtol = 1e-10;        ///< relative parameter tolerance
   int n_harmonics = 15;       ///< harmonics of each cycle used (<= the analysed ones)
@@ -69,7 +70,8 @@ struct FopdtRefineOptions {
 /// harmonics (by Parseval, the time-domain least squares of the periodic parts over the window),
 /// plus the mean values of biased cycles (y_0 = K u_0). Harmonics whose input coefficient is
 /// below 1e-3 of the fundamental are skipped. NLopt LN_BOBYQA in log K, log T, alpha, L within
-/// bounds around `initial` (K, T / 5..5, alpha (0.02, 1.98), L in [0, 3 L + 5 P / 2 pi]).
+/// bounds around `initial` (K, T / 5..5, alpha (0.02, 1.98), L in [0, 3 L + 5 P / 2 pi]); K and
+/// alpha can be held (options.fixed_K, options.fixed_alpha).
 FopdtEstimate refine_fopdt(const FopdtEstimate& initial, const std::vector<LimitCycle>& cycles,
                            const std::vector<bool>& biased, const FopdtRefineOptions& options = {});
 

@@ -301,11 +301,15 @@ def _square(P, what):
 
 
 def _rga_of(G):
-    """Eq. 4.23: G .* (G^-1)^T for one (n, n) matrix."""
+    """Eq. 4.23: G .* (G^-1)^T for one (n, n) matrix; for an (n, m) one of full rank the
+    non-square RGA G .* (G^+)^T with the pseudo-inverse (Chang and Yu, AIChE J. 36(4), 1990)."""
     cond = np.linalg.cond(G)
     if not np.isfinite(cond) or cond > 1e14:
-        raise ValueError(f"gain matrix is singular (condition number {cond:.3g}); the RGA does not exist")
-    return G * np.linalg.inv(G).T
+        what = "singular" if G.shape[0] == G.shape[1] else "rank-deficient"
+        raise ValueError(f"gain matrix is {what} (condition number {cond:.3g}); the RGA does not exist")
+    if G.shape[0] == G.shape[1]:
+        return G * np.linalg.inv(G).T
+    return G * np.linalg.pinv(G).T
 
 
 def rga(sys, omega=None):
@@ -313,23 +317,25 @@ def rga(sys, omega=None):
 
     Parameters
     ----------
-    sys : TfMatrix or (n, n) array of gains
+    sys : TfMatrix or (n, m) array of gains
     omega : array_like, optional
-        Without it, the static RGA from the DC gains, ``K .* (K^-1)^T`` (real ``(n, n)``). With it,
-        the frequency-dependent RGA ``G(jw) .* (G(jw)^-1)^T`` (eq. 4.23), complex ``(n, n, nomega)``.
+        Without it, the static RGA from the DC gains, ``K .* (K^-1)^T`` (real ``(n, m)``). With it,
+        the frequency-dependent RGA ``G(jw) .* (G(jw)^-1)^T`` (eq. 4.23), complex ``(n, m, nomega)``.
+        A non-square process (more outputs than inputs, or fewer) of full rank has the non-square
+        RGA ``G .* (G^+)^T`` (Chang and Yu 1990): for n > m each column sums to 1 and the row sums,
+        in [0, 1], rank the outputs (:func:`rga_pairing` keeps the m largest).
 
     Raises
     ------
     ValueError
-        Non-square process or singular (DC) gain matrix.
+        Singular or rank-deficient (DC) gain matrix.
     """
     if not isinstance(sys, (TfMatrix, Fotf, FotfSum)):
         K = np.asarray(sys, dtype=float)
-        if K.ndim != 2 or K.shape[0] != K.shape[1]:
-            raise ValueError(f"RGA needs a square gain matrix, got shape {K.shape}")
+        if K.ndim != 2 or 0 in K.shape:
+            raise ValueError(f"RGA needs a 2-D gain matrix, got shape {K.shape}")
         return _rga_of(K)
     P = _as_matrix(sys)
-    _square(P, "RGA")
     if omega is None:
         K = P.dcgain()
         if not np.all(np.isfinite(K)):
@@ -362,20 +368,33 @@ class RgaPairing(NamedTuple):
     message: str
 
 
+def _rga_at(sys, omega):
+    L = rga(sys, None if omega is None else [float(omega)])
+    return np.real(L[..., 0]) if omega is not None else L
+
+
 def rga_pairing(sys_or_rga, omega=None):
     """Suggest input-output pairing from the (static, or at one frequency: real part) RGA.
 
     Rule: among all permutations (n <= 8), prefer those whose paired RGA elements are all
     positive, and among them the one minimising ``sum |lambda_ij - 1|`` (closest to 1).
+
+    A non-square process (a system, not its RGA) first keeps the ``min(n, m)`` outputs (or
+    inputs) with the largest row (column) sums of its non-square RGA (Chang and Yu 1990), then
+    pairs on the square subsystem's own RGA; ``pairs`` index the full process and the message
+    names the selection.
     """
     if isinstance(sys_or_rga, (TfMatrix, Fotf, FotfSum)):
-        L = rga(sys_or_rga, None if omega is None else [float(omega)])
-        L = np.real(L[..., 0]) if omega is not None else L
+        P = _as_matrix(sys_or_rga)
+        if P.noutputs != P.ninputs:
+            return _pairing_non_square(P, omega)
+        L = _rga_at(P, omega)
     else:
         L = np.real(np.asarray(sys_or_rga))
     n = L.shape[0]
     if L.ndim != 2 or L.shape[1] != n:
-        raise ValueError(f"pairing needs a square RGA, got shape {L.shape}")
+        raise ValueError(f"pairing needs a square RGA, got shape {L.shape}; for a non-square "
+                         "process pass the system itself (outputs or inputs are selected first)")
     if n > 8:
         raise ValueError(f"pairing search is exhaustive over permutations; n={n} > 8 is too large")
     best = None
@@ -389,6 +408,21 @@ def rga_pairing(sys_or_rga, omega=None):
     msg = "paired RGA elements all positive" if not neg else \
         "no pairing with all RGA elements positive exists; best by sum |lambda - 1|"
     return RgaPairing(pairs, lam, score, not neg, msg)
+
+
+def _pairing_non_square(P, omega):
+    L = _rga_at(P, omega)
+    n, m = L.shape
+    tall = n > m
+    sums = L.sum(axis=1) if tall else L.sum(axis=0)
+    keep = sorted(int(k) for k in np.argsort(-sums, kind="stable")[:min(n, m)])
+    sub = TfMatrix([[P[i, j] for j in (range(m) if tall else keep)] for i in (keep if tall else range(n))])
+    inner = rga_pairing(sub, omega)
+    pairs = [(keep[i], j) if tall else (i, keep[j]) for i, j in inner.pairs]
+    what = "outputs" if tall else "inputs"
+    sel = ", ".join(f"{k} ({sums[k]:.3g})" for k in keep)
+    return inner._replace(pairs=pairs, message=f"{what} {sel} kept by the non-square RGA's "
+                          f"{'row' if tall else 'column'} sums; {inner.message}")
 
 
 def _v(L):

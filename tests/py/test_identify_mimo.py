@@ -66,11 +66,15 @@ def test_a_failing_element_is_reported_not_raised():
     assert r.elements[0][0].success and not r.elements[1][0].success
 
 
-def test_non_square_selection_has_no_rga():
+def test_non_square_selection_gets_the_non_square_rga():
     r = identify_mimo(P, experiment=lambda s, i, j: ElementIdentification(i, j, True, "", s),
                       outputs=[0])
-    assert r.success and r.model.shape == (1, 2) and r.static_rga is None
-    assert "square" in r.message
+    assert r.success and r.model.shape == (1, 2)
+    # one output, two inputs: G .* (G^+)^T with G^+ = G^T / |G|^2, so lambda_j = g_j^2 / |G|^2
+    g = np.array([P[0, 0].dcgain(), P[0, 1].dcgain()]).reshape(1, 2)
+    np.testing.assert_allclose(r.static_rga, g ** 2 / np.sum(g ** 2), rtol=1e-12)
+    j = int(np.argmax(np.abs(g)))
+    assert r.pairing.pairs == [(0, j)] and "inputs" in r.pairing.message
 
 
 @pytest.mark.parametrize("kw, word", [(dict(inputs=[2]), "inputs"), (dict(outputs=[-1]), "outputs"),

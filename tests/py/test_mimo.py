@@ -84,8 +84,6 @@ def test_dimension_mismatch_errors():
     with pytest.raises(ValueError, match="dimension mismatch"):
         A + tf_matrix([[1, 2]])
     with pytest.raises(ValueError, match="square"):
-        fracpp.rga(A)
-    with pytest.raises(ValueError, match="square"):
         fracpp.decoupler(A)
     with pytest.raises(ValueError, match="unknown input name"):
         tf_matrix(EX1, inputs=["a", "b"])[0, "c"]
@@ -116,6 +114,35 @@ def test_frequency_rga_closed_form_and_properties():
     np.testing.assert_allclose(L.sum(axis=1), 1.0, atol=1e-12)
     # as omega -> 0 it tends to the static RGA (the DC gains are Wood-Berry's; s^0.5 converges slowly)
     np.testing.assert_allclose(fracpp.rga(P, omega=[1e-10])[0, 0, 0], 2.0094, atol=1e-3)
+
+
+def test_non_square_rga_and_output_selection():
+    # 3 outputs, 2 inputs (a plate with more sensors than heaters): Lambda = G .* (G^+)^T with
+    # G^+ = (G^T G)^-1 G^T (Chang and Yu 1990). Each column sums to 1 (G^+ G = I); the row sums
+    # are the diagonal of the projection G G^+, in [0, 1], summing to the rank 2.
+    K = np.array([[2.0, 0.3], [0.1, 1.5], [0.2, 0.25]])
+    pinv = np.linalg.solve(K.T @ K, K.T)
+    L = fracpp.rga(K)
+    np.testing.assert_allclose(L, K * pinv.T, rtol=1e-12)
+    np.testing.assert_allclose(L.sum(axis=0), 1.0, atol=1e-12)
+    rows = L.sum(axis=1)
+    np.testing.assert_allclose(rows, np.diag(K @ pinv), atol=1e-12)
+    assert np.all((rows >= 0) & (rows <= 1)) and rows.sum() == pytest.approx(2.0, abs=1e-12)
+    # on a system: outputs 0 and 1 carry the gains; they are kept, then paired on their own RGA
+    P = tf_matrix([[f"{K[i, 0]}/(3s^0.7+1)", f"{K[i, 1]}/(2s^0.9+1)"] for i in range(3)])
+    np.testing.assert_allclose(fracpp.rga(P), L, rtol=1e-12)
+    pairing = fracpp.rga_pairing(P)
+    assert pairing.pairs == [(0, 0), (1, 1)] and pairing.all_positive
+    assert "outputs 0" in pairing.message and "1 (" in pairing.message
+    sub = K[:2]
+    assert pairing.lambdas[0] == pytest.approx((sub * np.linalg.inv(sub).T)[0, 0], rel=1e-12)
+    Lw = fracpp.rga(P, omega=[0.1, 1.0])
+    assert Lw.shape == (3, 2, 2)
+    np.testing.assert_allclose(Lw.sum(axis=0), 1.0, atol=1e-12)
+    with pytest.raises(ValueError, match="rank-deficient"):
+        fracpp.rga(np.array([[1.0, 2.0], [2.0, 4.0], [3.0, 6.0]]))
+    with pytest.raises(ValueError, match="pass the system"):
+        fracpp.rga_pairing(L)
 
 
 def test_rga_3x3_and_pairing_rule():

@@ -83,7 +83,7 @@ class MimoIdentification:
     Attributes
     ----------
     success : bool
-        Every element identified (and, for a square process, the RGA computed).
+        Every element identified and the RGA computed.
     message : str
     model : TfMatrix or None
         The identified matrix (None unless every element succeeded).
@@ -91,12 +91,14 @@ class MimoIdentification:
         ``elements[i][j]`` for output ``outputs[i]`` and input ``inputs[j]``.
     inputs, outputs : list of int
         Which process inputs / outputs (sensor indices) the rows and columns are.
-    static_rga : ndarray (n, n) or None
+    static_rga : ndarray (n, m) or None
+        Non-square when the selection is (the RGA of Chang and Yu, see :func:`fracpp.rga`).
     omega : ndarray or None
         Frequencies (rad/s) of ``rga``.
-    frequency_rga : ndarray (n, n, len(omega)) complex, or None
+    frequency_rga : ndarray (n, m, len(omega)) complex, or None
     pairing : RgaPairing or None
-        From the static RGA (``fracpp.rga_pairing``).
+        From the static RGA (``fracpp.rga_pairing``; a non-square selection keeps the outputs or
+        inputs with the largest RGA row or column sums first).
     """
 
     success: bool
@@ -315,16 +317,13 @@ def identify_mimo(process, experiment="relay", inputs=None, outputs=None, omega=
                                   + "; ".join(failed), None, elements, ins, outs)
     model = TfMatrix([[e.model for e in r] for r in elements],
                      inputs=[f"u{j + 1}" for j in ins], outputs=[f"y{i}" for i in outs])
-    if len(ins) != len(outs):
-        return MimoIdentification(True, f"identified {len(outs)} x {len(ins)} elements; the RGA "
-                                  "needs a square selection (pass inputs=/outputs=)", model,
-                                  elements, ins, outs)
     w = _default_omega([e.model for r in elements for e in r]) if omega is None else \
         np.asarray(omega, dtype=float).reshape(-1)
     try:
         L0 = rga(model)
         Lw = rga(model, w)
-        pairing = rga_pairing(L0)
+        # a non-square process: the outputs (inputs) to pair are selected first
+        pairing = rga_pairing(L0) if len(ins) == len(outs) else rga_pairing(model)
     except ValueError as err:
         return MimoIdentification(False, f"identified all elements, but the RGA failed: {err}",
                                   model, elements, ins, outs, omega=w)

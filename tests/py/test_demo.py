@@ -43,6 +43,11 @@ def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
     # K (1 - E_alpha(-t^alpha / T)) there, 15 % short of K)
     assert p["K"] == pytest.approx(true["gain"], rel=0.02)
     assert abs(p["alpha"] - true["alpha"]) <= 0.1
+    # that step fit's own T and alpha, reported beside the relay model's (measured on seeds 1-3
+    # after 100 s steps: T within 1.7 %, alpha within 0.005)
+    step = e.experiments[-1]
+    assert step.params["T"] == pytest.approx(true["time_constant"], rel=0.05)
+    assert abs(step.params["alpha"] - true["alpha"]) <= 0.02
     # the measured frequency points are the true element's as its sensor sees it (first-order
     # filter, read latency: true_model()["sensor"]). The hysteresis relay's point (about 21
     # samples a period, its switching quantised to them, 0.02 K sensor steps) scatters with the

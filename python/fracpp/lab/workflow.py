@@ -128,7 +128,7 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     shen = float(experiments[0].dc_gain)
     msg = f"{fit.message}{note}; {k_note}; Shen's ratio {shen:.3g}; hysteresis {eps:.3g} degC"
     return PlatformElement(output, input, bool(fit.success), msg, fit.model,
-                           experiments + [fit], K, shen, eps, step)
+                           experiments + [fit, step], K, shen, eps, step)
 
 
 @dataclass
@@ -274,6 +274,14 @@ def _rga_figure(ident, truth, path):
     return path
 
 
+def _step_fit_of(e):
+    """The element's step fit (the last experiment of platform_element), or None."""
+    from ..identify.fit import FitResult
+
+    x = e.experiments[-1] if e.experiments else None
+    return x if isinstance(x, FitResult) and x.success else None
+
+
 def _params_rows(ident, truth):
     from ..identify.mimo import fopdt_parameters
 
@@ -283,8 +291,11 @@ def _params_rows(ident, truth):
             p = e.parameters or {}
             tp = fopdt_parameters(truth[a, b]) if truth is not None else None
             tp = tp or {}
+            sf = _step_fit_of(e)
+            sp = sf.params if sf is not None else {}
             rows.append([f"y{e.output} <- u{e.input + 1}", p.get("K"), tp.get("K"), p.get("T"),
-                         tp.get("T"), p.get("alpha"), tp.get("alpha"), p.get("L"), tp.get("L"),
+                         sp.get("T"), tp.get("T"), p.get("alpha"), sp.get("alpha"),
+                         tp.get("alpha"), p.get("L"), tp.get("L"),
                          "ok" if e.success else e.message])
     return rows
 
@@ -358,8 +369,12 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
           f"3.68. Settings: {opts}; sample period {period:g} s. The true elements are the "
           "emulator's heating-branch models (eq. 5.14, true_model()['heating']); the sensor's "
           "filter and read latency appear in the identified L. " + ident.message)
-    rep.table(["element", "K", "K true", "T", "T true", "alpha", "alpha true", "L", "L true",
-               "status"], _params_rows(ident, truth))
+    rep.table(["element", "K", "K true", "T", "T (step fit)", "T true", "alpha",
+               "alpha (step fit)", "alpha true", "L", "L true", "status"],
+              _params_rows(ident, truth))
+    rep.p("T and alpha of the model come from the relay points (eqs. 3.71-3.72, the "
+          "dissertation's route); the step fit that gave K has its own, shown beside them as a "
+          "cross-check. On a weak element whose two relay frequencies are close, they can differ.")
     sensor = (board.true_model() or {}).get("sensor")
     rep.p("Measured frequency points (exact first harmonics) next to the true element there"
           + (f", as the sensor sees it (its filter 1/({sensor['filter_tau_s']:g} s + 1) and read "

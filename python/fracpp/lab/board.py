@@ -218,13 +218,14 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
     if not (math.isfinite(speed) and speed > 0):
         raise ValueError(f"speed must be a finite factor > 0, got {speed}")
     emu = None
-    if emulator_options.get("lockstep") and not (port == "emulator" and in_process):
+    lockstep = bool(emulator_options.pop("lockstep", False))
+    if lockstep and not (port == "emulator" and in_process):
         raise ValueError("lockstep needs port='emulator' and in_process=True")
     if port == "emulator":
-        if not emulator_options.get("lockstep", True):
-            emulator_options.pop("lockstep")
-        emu = (InProcessEmulator if in_process else EmulatorProcess)(speed=speed,
-                                                                    **emulator_options)
+        if in_process:
+            emu = InProcessEmulator(speed=speed, lockstep=lockstep, **emulator_options)
+        else:
+            emu = EmulatorProcess(speed=speed, **emulator_options)
         path = emu.path
         wait = 0.2 if boot_wait is None else boot_wait
     else:
@@ -247,7 +248,7 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
             emu.stop()
         raise
     try:
-        if getattr(emu, "lockstep", False):
+        if lockstep:
             return Board(client, speed=speed, emulator=emu, clock=emu.clock, sleep=emu.sleep)
         return Board(client, speed=speed, emulator=emu)
     except BaseException:

@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-import fracpp
 import fracpp.lab as lab
 from fracpp.identify import Relay, relay_experiment
+from fracpp.lab.workflow import sensed_response, true_elements
 
 
 class NominalGrid:
@@ -62,11 +62,8 @@ def run(kind, relay, timed):
         model = board.true_model()
     if not r.success:
         return None, None, ch.overruns, r.message
-    true, sensor = model["heating"][0][0], model["sensor"]
     # the element as the sensor sees it: times its first-order filter and its read latency
-    G = fracpp.Fotf([true["gain"]], [0.0], [true["time_constant"], 1.0], [true["alpha"], 0.0])
-    s = 1j * r.omega
-    g = G(s) * np.exp(-sensor["latency_s"] * s) / (sensor["filter_tau_s"] * s + 1)
+    g = sensed_response(true_elements(model, [0], [0])[0, 0], model["sensor"], r.omega)
     return (abs(r.G) / abs(g) - 1, np.degrees(np.angle(r.G / g)), ch.overruns, "")
 
 

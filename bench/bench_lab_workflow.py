@@ -19,9 +19,8 @@ import time
 
 import numpy as np
 
-import fracpp
 import fracpp.lab as lab
-from fracpp.lab.workflow import DEFAULT_RELAY, platform_workflow
+from fracpp.lab.workflow import DEFAULT_RELAY, platform_workflow, sensed_response, true_elements
 
 
 def seeds_arg(text):
@@ -29,12 +28,6 @@ def seeds_arg(text):
         a, b = (int(x) for x in text.split("-"))
         return list(range(a, b + 1))
     return [int(x) for x in text.split(",")]
-
-
-def sensed(true, sensor, omega):
-    G = fracpp.Fotf([true["gain"]], [0.0], [true["time_constant"], 1.0], [true["alpha"], 0.0])
-    s = 1j * omega
-    return G(s) * np.exp(-sensor["latency_s"] * s) / (sensor["filter_tau_s"] * s + 1)
 
 
 def run(seed, quick):
@@ -50,10 +43,11 @@ def run(seed, quick):
     for r in res.identification.elements:
         for e in r:
             true = model["heating"][0 if e.output == 0 else 1][e.input]
+            G = true_elements(model, [e.output], [e.input])[0, 0]
             p = e.parameters or {}
             pts = []
             for x in e.experiments[1:3]:
-                g = sensed(true, model["sensor"], x.omega)
+                g = sensed_response(G, model["sensor"], x.omega)
                 pts.append((100 * (abs(x.G) / abs(g) - 1), float(np.degrees(np.angle(x.G / g)))))
             rows.append((f"y{e.output}<-u{e.input + 1}", e.success,
                          100 * (p.get("K", np.nan) / true["gain"] - 1),

@@ -18,7 +18,8 @@ import numpy as np
 from .experiments import ambient_check
 from .report import Report
 
-__all__ = ["WorkflowResult", "platform_workflow", "true_elements", "DEFAULT_RELAY"]
+__all__ = ["WorkflowResult", "platform_workflow", "true_elements", "sensed_response",
+           "DEFAULT_RELAY"]
 
 #: Relay settings on the Peltier platform (PWM counts, device s). The operating point u0 and
 #: every relay level stay in the heating branch (u <= 0, eq. 5.14), where the emulated plate is
@@ -179,6 +180,13 @@ def true_elements(true_model, outputs, inputs, direction="heating"):
         return None
 
 
+def sensed_response(element, sensor, omega):
+    """``element(j omega)`` as the emulated sensor reads it: times its first-order filter and its
+    read latency, ``1/(tau s + 1) e^{-l s}`` (``sensor`` is ``true_model()['sensor']``)."""
+    s = 1j * np.asarray(omega, dtype=float)
+    return element(s) * np.exp(-sensor["latency_s"] * s) / (sensor["filter_tau_s"] * s + 1)
+
+
 def _points_rows(ident, truth, sensor=None):
     """Relay points next to the true element there, as the sensor sees it when ``sensor``
     (``true_model()['sensor']``) is known: times 1/(tau s + 1) e^{-latency s}."""
@@ -192,10 +200,8 @@ def _points_rows(ident, truth, sensor=None):
                 row = [f"y{e.output} <- u{e.input + 1}", x.relay.kind, x.omega, abs(g),
                        float(np.degrees(np.angle(g)))]
                 if truth is not None:
-                    s = 1j * x.omega
-                    gt = truth[a, b](s)
-                    if sensor:
-                        gt *= np.exp(-sensor["latency_s"] * s) / (sensor["filter_tau_s"] * s + 1)
+                    gt = (sensed_response(truth[a, b], sensor, x.omega) if sensor
+                          else truth[a, b](1j * x.omega))
                     row += [abs(gt), float(np.degrees(np.angle(gt)))]
                 rows.append(row)
     return rows

@@ -20,7 +20,8 @@ import numpy as np
 from ..lti import Fotf
 from ..mimo import TfMatrix, rga, rga_pairing
 
-__all__ = ["identify_mimo", "MimoIdentification", "ElementIdentification", "relay_element"]
+__all__ = ["identify_mimo", "MimoIdentification", "ElementIdentification", "relay_element",
+           "relay_runs"]
 
 
 @dataclass
@@ -127,6 +128,37 @@ def _is_board(process):
     return hasattr(process, "channel") and callable(process.channel)
 
 
+def relay_runs(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None, u0=0.0,
+               precondition=0.0, sign="auto", **options):
+    """The three relay tests of :func:`relay_element` (biased, hysteresis or ideal, FO
+    integrator), in that order, stopping at the first that fails.
+
+    Returns ``(experiments, failure)``: the RelayResults run, and None or the failure message.
+    """
+    from . import Relay, relay_experiment
+
+    if not (math.isfinite(amplitude) and amplitude > 0):
+        raise ValueError(f"amplitude must be > 0, got {amplitude}")
+    bias = 0.5 * amplitude if bias is None else float(bias)
+    alpha = 0.5 if alpha is None else float(alpha)
+    live = not isinstance(source, Fotf)
+    experiments = []
+    runs = (("biased", Relay("biased", amplitude=amplitude, bias=bias, hysteresis=hysteresis)),
+            (("hysteresis", Relay("hysteresis", amplitude=amplitude, hysteresis=hysteresis))
+             if hysteresis > 0 else ("ideal", Relay("ideal", amplitude=amplitude))),
+            ("fo_integrator", Relay("fo_integrator", amplitude=amplitude, alpha=alpha,
+                                    hysteresis=hysteresis)))
+    for what, relay in runs:
+        if live and precondition > 0:
+            for _ in range(int(math.ceil(precondition / source.dt))):
+                source.step(u0)
+        res = relay_experiment(source, relay, u0=u0, sign=sign, **options)
+        experiments.append(res)
+        if not res.success:
+            return experiments, f"{what} relay: {res.message}"
+    return experiments, None
+
+
 def relay_element(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None, u0=0.0,
                   precondition=0.0, refine=False, sign="auto", **options):
     """Identify one SISO element by the relay route of section 3.3.3.
@@ -157,28 +189,12 @@ def relay_element(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None, 
     -------
     ElementIdentification (``output``/``input`` set by the caller)
     """
-    from . import Relay, fopdt_from_relays, relay_experiment
+    from . import fopdt_from_relays
 
-    if not (math.isfinite(amplitude) and amplitude > 0):
-        raise ValueError(f"amplitude must be > 0, got {amplitude}")
-    bias = 0.5 * amplitude if bias is None else float(bias)
-    alpha = 0.5 if alpha is None else float(alpha)
-    live = not isinstance(source, Fotf)
-    experiments = []
-    runs = (("biased", Relay("biased", amplitude=amplitude, bias=bias, hysteresis=hysteresis)),
-            (("hysteresis", Relay("hysteresis", amplitude=amplitude, hysteresis=hysteresis))
-             if hysteresis > 0 else ("ideal", Relay("ideal", amplitude=amplitude))),
-            ("fo_integrator", Relay("fo_integrator", amplitude=amplitude, alpha=alpha,
-                                    hysteresis=hysteresis)))
-    for what, relay in runs:
-        if live and precondition > 0:
-            for _ in range(int(math.ceil(precondition / source.dt))):
-                source.step(u0)
-        res = relay_experiment(source, relay, u0=u0, sign=sign, **options)
-        experiments.append(res)
-        if not res.success:
-            return ElementIdentification(-1, -1, False, f"{what} relay: {res.message}", None,
-                                         experiments)
+    experiments, failure = relay_runs(source, amplitude, bias, hysteresis, alpha, u0,
+                                      precondition, sign, **options)
+    if failure:
+        return ElementIdentification(-1, -1, False, failure, None, experiments)
     fit = fopdt_from_relays(*experiments, refine=refine)
     if not fit.success:
         return ElementIdentification(-1, -1, False, f"FOPDT from relays: {fit.message}", None,

@@ -84,7 +84,8 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     plant. The FO-integrator relay's alpha = 1.2 puts its point at about a third of the first
     relay's frequency.
     """
-    from ..identify import Relay, fopdt_from_relays, relay_experiment
+    from ..identify import fopdt_from_relays
+    from ..identify.mimo import relay_runs
 
     n0 = max(int(round(baseline / source.dt)), 2)
     y0 = float(np.mean([source.step(0.0) for _ in range(n0)]))
@@ -98,16 +99,11 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     # the relays follow at once (in real time a pause would let the lease lapse and the plate
     # drift); the hysteresis needs only a rough K, the step is fitted afterwards
     eps = float(np.clip(hysteresis_fraction * abs(K_tail) * amplitude, 0.25, 1.0))
-    runs = [Relay("biased", amplitude=amplitude, bias=bias, hysteresis=eps),
-            Relay("hysteresis", amplitude=amplitude, hysteresis=eps),
-            Relay("fo_integrator", amplitude=amplitude, alpha=alpha, hysteresis=eps)]
-    experiments = []
-    for relay in runs:
-        r = relay_experiment(source, relay, u0=u0, sign="auto", t_max=t_max)
-        experiments.append(r)
-        if not r.success:
-            return PlatformElement(output, input, False, f"{relay.kind} relay: {r.message}", None,
-                                   experiments, K_tail, float("nan"), eps)
+    experiments, failure = relay_runs(source, amplitude, bias, eps, alpha, u0, sign="auto",
+                                      t_max=t_max)
+    if failure:
+        return PlatformElement(output, input, False, failure, None, experiments, K_tail,
+                               float("nan"), eps)
     step = _fit_step(source, ys - y0, times, t_start, u0)
     if step.success:
         K = float(step.params["K"])

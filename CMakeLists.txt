@@ -14,6 +14,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# ccache, where installed, lets the Python build and the C++ build (and several checkouts) share
+# one compile of the library.
+find_program(FRACPP_CCACHE ccache)
+if(FRACPP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${FRACPP_CCACHE})
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

@@ -3,7 +3,7 @@
 # Uses sudo when not run as root. Safe to run again: with everything present it does nothing.
 set -euo pipefail
 
-packages=(build-essential pkg-config libeigen3-dev libsundials-dev libnlopt-cxx-dev libgtest-dev
+packages=(build-essential pkg-config ccache libeigen3-dev libsundials-dev libnlopt-cxx-dev libgtest-dev
           libbenchmark-dev
           gcc-avr avr-libc binutils-avr simavr)   # the ATmega328P firmware and its simulated self-test
 # Python itself: a machine whose python3 already has venv, ensurepip and headers needs no more.

@@ -29,32 +29,64 @@ FodeMethod parse_method(const std::string& s) {
       s + "'");
 }
 
-py::dict to_dict(FodeResult r) {
-  py::dict d;
-  d["t"] = std::move(r.t);
-  d["y"] = std::move(r.y);
-  d["success"] = r.success;
-  d["message"] = r.message;
-  d["nfev"] = r.nfev;
-  d["njev"] = r.njev;
-  d["newton_iterations"] = r.newton_iterations;
-  d["max_newton_iterations"] = r.max_newton_iterations;
-  return d;
-}
-
-py::dict to_dict(LinearFodeResult r) {
-  py::dict d;
-  d["t"] = std::move(r.t);
-  d["x"] = std::move(r.x);
-  d["y"] = std::move(r.y);
-  d["success"] = r.success;
-  d["message"] = r.message;
-  return d;
-}
-
 }  // namespace
 
 void bind_solvers(py::module_& m) {
+  py::class_<FodeResult>(m, "FodeResult", R"doc(Outcome of solve_fode; unpacks as ``t, y``.
+
+t : (n_times,) grid points (the steps computed before a failure when ``success`` is False);
+y : (n_states, n_times) solution; success : False when the solve stopped early (Newton not
+converging, non-finite or diverging values); message : the reason, naming the step and time on
+failure; status : 0 on success, -1 otherwise; nfev, njev : right-hand-side evaluations (finite
+differences included) and Jacobian calls; newton_iterations, max_newton_iterations : Newton
+iterations in total and in the worst step.)doc")
+      .def_readonly("t", &FodeResult::t)
+      .def_readonly("y", &FodeResult::y)
+      .def_readonly("success", &FodeResult::success)
+      .def_readonly("message", &FodeResult::message)
+      .def_readonly("nfev", &FodeResult::nfev)
+      .def_readonly("njev", &FodeResult::njev)
+      .def_readonly("newton_iterations", &FodeResult::newton_iterations)
+      .def_readonly("max_newton_iterations", &FodeResult::max_newton_iterations)
+      .def_property_readonly("status", [](const FodeResult& r) { return r.success ? 0 : -1; })
+      .def("__iter__", [](py::object self) { return py::iter(py::make_tuple(self.attr("t"), self.attr("y"))); })
+      .def("__repr__", [](const FodeResult& r) {
+        return "FodeResult(success=" + std::string(r.success ? "True" : "False") + ", message=" +
+               py::repr(py::str(r.message)).cast<std::string>() + ", n_times=" + std::to_string(r.t.size()) +
+               ", nfev=" + std::to_string(r.nfev) + ")";
+      });
+
+  py::class_<LinearFodeResult>(m, "LinearFodeResult", R"doc(Response of solve_linear_fode and linear_fode_exact;
+unpacks as ``t, y``.
+
+t (alias time) : (n_times,); x (alias states) : (n_states, n_times); y (alias outputs) :
+(n_outputs, n_times), C x + D u; success; message.)doc")
+      .def_readonly("t", &LinearFodeResult::t)
+      .def_readonly("x", &LinearFodeResult::x)
+      .def_readonly("y", &LinearFodeResult::y)
+      .def_readonly("time", &LinearFodeResult::t)
+      .def_readonly("states", &LinearFodeResult::x)
+      .def_readonly("outputs", &LinearFodeResult::y)
+      .def_readonly("success", &LinearFodeResult::success)
+      .def_readonly("message", &LinearFodeResult::message)
+      .def("__iter__", [](py::object self) { return py::iter(py::make_tuple(self.attr("t"), self.attr("y"))); })
+      .def("__repr__", [](const LinearFodeResult& r) {
+        return "LinearFodeResult(success=" + std::string(r.success ? "True" : "False") +
+               ", n_times=" + std::to_string(r.t.size()) + ")";
+      });
+
+  py::class_<MultitermResult>(m, "MultitermResult",
+                              "Solution of solve_multiterm; unpacks as ``t, y`` (both 1-D); success, message.")
+      .def_readonly("t", &MultitermResult::t)
+      .def_readonly("y", &MultitermResult::y)
+      .def_readonly("success", &MultitermResult::success)
+      .def_readonly("message", &MultitermResult::message)
+      .def("__iter__", [](py::object self) { return py::iter(py::make_tuple(self.attr("t"), self.attr("y"))); })
+      .def("__repr__", [](const MultitermResult& r) {
+        return "MultitermResult(success=" + std::string(r.success ? "True" : "False") +
+               ", n_times=" + std::to_string(r.t.size()) + ")";
+      });
+
   m.def(
       "_solve_fode",
       [](py::object fun, py::object jac, py::tuple args, double t0, double t_end,
@@ -75,7 +107,7 @@ void bind_solvers(py::module_& m) {
         o.corrector_iterations = corrector_iterations;
         o.newton_max_iterations = newton_max_iterations;
         o.newton_tol = newton_tol;
-        return to_dict(solve_fode(model, t0, t_end, y0, dt, o));
+        return solve_fode(model, t0, t_end, y0, dt, o);
       },
       py::arg("fun"), py::arg("jac"), py::arg("args"), py::arg("t0"), py::arg("t_end"),
       py::arg("y0"), py::arg("alpha"), py::arg("dt"), py::arg("method"),
@@ -95,7 +127,7 @@ void bind_solvers(py::module_& m) {
           py::gil_scoped_release release;
           r = solve_linear_fode(model, t0, dt, n_times, u, x0, fm);
         }
-        return to_dict(std::move(r));
+        return r;
       },
       py::arg("A"), py::arg("B"), py::arg("C"), py::arg("D"), py::arg("alpha"), py::arg("t0"),
       py::arg("dt"), py::arg("n_times"), py::arg("u"), py::arg("x0"), py::arg("method"));
@@ -111,7 +143,7 @@ void bind_solvers(py::module_& m) {
           py::gil_scoped_release release;
           r = linear_fode_exact(model, t, u, x0);
         }
-        return to_dict(std::move(r));
+        return r;
       },
       py::arg("A"), py::arg("B"), py::arg("C"), py::arg("D"), py::arg("alpha"), py::arg("t"),
       py::arg("u"), py::arg("x0"));
@@ -125,12 +157,7 @@ void bind_solvers(py::module_& m) {
           py::gil_scoped_release release;
           r = solve_multiterm(coeffs, orders, rhs, t0, dt, initial);
         }
-        py::dict out;
-        out["t"] = std::move(r.t);
-        out["y"] = std::move(r.y);
-        out["success"] = r.success;
-        out["message"] = r.message;
-        return out;
+        return r;
       },
       py::arg("coeffs"), py::arg("orders"), py::arg("rhs"), py::arg("t0"), py::arg("dt"),
       py::arg("initial"));

@@ -18,6 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _core
+from ._validate import integer, real, vector
 
 __all__ = [
     "Zpk", "DiscreteTf", "SosFilter", "FirFilter", "FrequencyResponse", "ApproximationError",
@@ -25,29 +26,10 @@ __all__ = [
 ]
 
 
-def _int(value, name):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        if isinstance(value, float) and value.is_integer():
-            return int(value)
-        raise ValueError(f"{name} must be an integer, got {value!r}")
-    return int(value)
 
 
-def _float(value, name):
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
 
 
-def _vector(values, name, dtype=float):
-    try:
-        a = np.asarray(values, dtype=dtype)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be an array of numbers") from None
-    if a.ndim > 1:
-        raise ValueError(f"{name} must be 1-D, got shape {a.shape}")
-    return np.ascontiguousarray(np.atleast_1d(a))
 
 
 def _omega(omega):
@@ -112,7 +94,7 @@ class _Approximation:
             if self.alpha is None:
                 raise ValueError("alpha must be given: this model does not record the order it approximates")
             return self.alpha
-        return _float(alpha, "alpha")
+        return real(alpha, "alpha")
 
 
 class Zpk(_Approximation):
@@ -136,8 +118,8 @@ class Zpk(_Approximation):
     """
 
     def __init__(self, zeros, poles, gain, alpha=None):
-        self._impl = _core.Zpk(_vector(zeros, "zeros", complex), _vector(poles, "poles", complex),
-                               _float(gain, "gain"))
+        self._impl = _core.Zpk(vector(zeros, "zeros", dtype=complex), vector(poles, "poles", dtype=complex),
+                               real(gain, "gain"))
         self.alpha = None if alpha is None else float(alpha)
 
     @property
@@ -234,7 +216,7 @@ class DiscreteTf(_Approximation):
     """
 
     def __init__(self, num, den, dt, alpha=None):
-        self._impl = _core.DiscreteTf(_vector(num, "num"), _vector(den, "den"), _float(dt, "dt"))
+        self._impl = _core.DiscreteTf(vector(num, "num"), vector(den, "den"), real(dt, "dt"))
         self.alpha = None if alpha is None else float(alpha)
 
     @property
@@ -305,7 +287,7 @@ class _RealTimeFilter:
         if isinstance(x, float):  # the fast path for a per-sample loop in Python
             return self._impl.process_sample(x)
         if np.ndim(x) == 0:
-            return self._impl.process_sample(_float(x, "x"))
+            return self._impl.process_sample(real(x, "x"))
         a = np.asarray(x, dtype=float)
         if a.ndim != 1:
             raise ValueError(f"x must be a scalar or 1-D, got shape {a.shape}")
@@ -351,10 +333,10 @@ class SosFilter(_RealTimeFilter):
         """
         if not isinstance(system, Zpk):
             raise ValueError("system must be a fracpp.Zpk")
-        pw = 0.0 if prewarp_omega is None else _float(prewarp_omega, "prewarp_omega")
+        pw = 0.0 if prewarp_omega is None else real(prewarp_omega, "prewarp_omega")
         if prewarp_omega is not None and not pw > 0.0:
             raise ValueError(f"prewarp_omega must be > 0, got {pw}")
-        return cls(_core.tustin_sos(system._impl, _float(dt, "dt"), pw))
+        return cls(_core.tustin_sos(system._impl, real(dt, "dt"), pw))
 
     @property
     def sos(self):
@@ -367,7 +349,7 @@ class SosFilter(_RealTimeFilter):
     def frequency_response(self, omega, dt):
         """Magnitude, phase (rad) and omega of the cascade for sampling time ``dt``."""
         w, shape = _omega(omega)
-        h = np.asarray(_core.sos_frequency_response(self._impl.sos, _float(dt, "dt"), w)).reshape(shape)
+        h = np.asarray(_core.sos_frequency_response(self._impl.sos, real(dt, "dt"), w)).reshape(shape)
         return FrequencyResponse(np.abs(h), np.angle(h), w.reshape(shape))
 
 
@@ -375,7 +357,7 @@ class FirFilter(_RealTimeFilter):
     """Real-time FIR filter ``y[n] = sum_k taps[k] x[n-k]`` (circular buffer, no allocation per sample)."""
 
     def __init__(self, taps):
-        self._impl = _core.FirFilter(_vector(taps, "taps"))
+        self._impl = _core.FirFilter(vector(taps, "taps"))
 
     @property
     def taps(self):
@@ -384,7 +366,7 @@ class FirFilter(_RealTimeFilter):
 
 def tf_to_sos(num, den):
     """Second-order sections of ``num(z**-1) / den(z**-1)`` (rows ``[b0, b1, b2, a0, a1, a2]``)."""
-    return np.ascontiguousarray(_core.tf_to_sos(_vector(num, "num"), _vector(den, "den")))
+    return np.ascontiguousarray(_core.tf_to_sos(vector(num, "num"), vector(den, "den")))
 
 
 def oustaloup(alpha, omega_b, omega_h, order=5):
@@ -416,9 +398,9 @@ def oustaloup(alpha, omega_b, omega_h, order=5):
     >>> round(float(np.degrees(g.frequency_response(1.0).phase)), 8)
     45.02266839
     """
-    a = _float(alpha, "alpha")
-    return Zpk._wrap(_core.oustaloup(a, _float(omega_b, "omega_b"), _float(omega_h, "omega_h"),
-                                     _int(order, "order")), a)
+    a = real(alpha, "alpha")
+    return Zpk._wrap(_core.oustaloup(a, real(omega_b, "omega_b"), real(omega_h, "omega_h"),
+                                     integer(order, "order")), a)
 
 
 def refined_oustaloup(alpha, omega_b, omega_h, order=5, b=10.0, d=9.0):
@@ -444,9 +426,9 @@ def refined_oustaloup(alpha, omega_b, omega_h, order=5, b=10.0, d=9.0):
     -------
     Zpk
     """
-    a = _float(alpha, "alpha")
-    return Zpk._wrap(_core.refined_oustaloup(a, _float(omega_b, "omega_b"), _float(omega_h, "omega_h"),
-                                             _int(order, "order"), _float(b, "b"), _float(d, "d")), a)
+    a = real(alpha, "alpha")
+    return Zpk._wrap(_core.refined_oustaloup(a, real(omega_b, "omega_b"), real(omega_h, "omega_h"),
+                                             integer(order, "order"), real(b, "b"), real(d, "d")), a)
 
 
 def matsuda(alpha, omega_b, omega_h, order=5):
@@ -466,9 +448,9 @@ def matsuda(alpha, omega_b, omega_h, order=5):
     >>> bool(abs(g(1.0) - 1.0) < 1e-12)      # interpolates w**alpha at w = 1
     True
     """
-    a = _float(alpha, "alpha")
-    return Zpk._wrap(_core.matsuda(a, _float(omega_b, "omega_b"), _float(omega_h, "omega_h"),
-                                   _int(order, "order")), a)
+    a = real(alpha, "alpha")
+    return Zpk._wrap(_core.matsuda(a, real(omega_b, "omega_b"), real(omega_h, "omega_h"),
+                                   integer(order, "order")), a)
 
 
 def carlson(alpha, iterations=2, omega_c=1.0):
@@ -491,8 +473,8 @@ def carlson(alpha, iterations=2, omega_c=1.0):
     -------
     Zpk
     """
-    a = _float(alpha, "alpha")
-    return Zpk._wrap(_core.carlson(a, _int(iterations, "iterations"), _float(omega_c, "omega_c")), a)
+    a = real(alpha, "alpha")
+    return Zpk._wrap(_core.carlson(a, integer(iterations, "iterations"), real(omega_c, "omega_c")), a)
 
 
 def cfe(alpha, dt, rule="tustin", order=5):
@@ -524,10 +506,10 @@ def cfe(alpha, dt, rule="tustin", order=5):
     >>> h.error_report(np.geomspace(100, 900, 50)).max_abs_magnitude_db < 0.35
     True
     """
-    a = _float(alpha, "alpha")
+    a = real(alpha, "alpha")
     if not isinstance(rule, str):
         raise ValueError(f"rule must be 'euler', 'tustin' or 'al-alaoui', got {rule!r}")
-    return DiscreteTf._wrap(_core.cfe(a, _float(dt, "dt"), rule.lower(), _int(order, "order")), a)
+    return DiscreteTf._wrap(_core.cfe(a, real(dt, "dt"), rule.lower(), integer(order, "order")), a)
 
 
 def gl_fir(alpha, dt, length):
@@ -549,8 +531,8 @@ def gl_fir(alpha, dt, length):
     DiscreteTf
         An FIR (``den == [1]``); ``to_filter()`` gives a :class:`FirFilter`.
     """
-    a = _float(alpha, "alpha")
-    return DiscreteTf._wrap(_core.gl_fir(a, _float(dt, "dt"), _int(length, "length")), a)
+    a = real(alpha, "alpha")
+    return DiscreteTf._wrap(_core.gl_fir(a, real(dt, "dt"), integer(length, "length")), a)
 
 
 def irid(alpha, dt, order=5, samples=1000):
@@ -577,6 +559,6 @@ def irid(alpha, dt, order=5, samples=1000):
     -------
     DiscreteTf
     """
-    a = _float(alpha, "alpha")
-    return DiscreteTf._wrap(_core.irid(a, _float(dt, "dt"), _int(order, "order"),
-                                       _int(samples, "samples")), a)
+    a = real(alpha, "alpha")
+    return DiscreteTf._wrap(_core.irid(a, real(dt, "dt"), integer(order, "order"),
+                                       integer(samples, "samples")), a)

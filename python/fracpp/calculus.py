@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from . import _core
+from ._validate import choice, integer, real, vector
 
 __all__ = [
     "frac_derivative",
@@ -25,43 +26,12 @@ KINDS = ("caputo", "riemann-liouville", "grunwald-letnikov")
 METHODS = ("lubich2", "lubich1", "product-integration", "gl")
 
 
-def _as_signal(y, name="y"):
-    a = np.asarray(y)
-    if np.iscomplexobj(a):
-        raise ValueError(f"{name} must be real, got dtype {a.dtype}")
-    try:
-        a = np.asarray(a, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be an array of real numbers: {exc}") from None
-    if a.ndim != 1:
-        raise ValueError(f"{name} must be a 1-D array, got shape {a.shape}")
-    return np.ascontiguousarray(a)
-
-
-def _real(value, name):
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-
-
-def _count(value, name):
-    if isinstance(value, bool) or not float(value).is_integer():
-        raise ValueError(f"{name} must be an integer, got {value!r}")
-    return int(value)
-
-
-def _choice(value, allowed, name):
-    if not isinstance(value, str) or value.lower() not in allowed:
-        raise ValueError(f"{name} must be one of {', '.join(repr(a) for a in allowed)}, "
-                         f"got {value!r}")
-    return value.lower()
 
 
 def _memory(memory, dt):
     if memory is None:
         return math.inf
-    memory = _real(memory, "memory")
+    memory = real(memory, "memory")
     if not math.isfinite(memory) or memory <= 0:
         raise ValueError(f"memory must be finite and > 0 (or None), got {memory}")
     return memory
@@ -122,16 +92,16 @@ def frac_derivative(y, alpha, dt, kind="caputo", method="lubich2", initial=None,
     >>> bool(np.allclose(d, 3 / np.sqrt(np.pi / 4) * np.sqrt(t)))
     True
     """
-    y = _as_signal(y)
-    kind = _choice(kind, KINDS, "kind")
-    method = _choice(method, METHODS, "method")
+    y = vector(y, "y", scalar=False)
+    kind = choice(kind, KINDS, "kind")
+    method = choice(method, METHODS, "method")
     if initial is None:
         init = np.empty(0)
     else:
         if kind != "caputo":
             raise ValueError(f"initial is only used with kind='caputo', got kind={kind!r}")
-        init = _as_signal(np.atleast_1d(initial), "initial")
-    return _core.frac_derivative(y, _real(alpha, "alpha"), _real(dt, "dt"), kind, method, init,
+        init = vector(initial, "initial")
+    return _core.frac_derivative(y, real(alpha, "alpha"), real(dt, "dt"), kind, method, init,
                                  _memory(memory, dt))
 
 
@@ -169,9 +139,9 @@ def frac_integral(y, alpha, dt, method="lubich2", memory=None):
     >>> bool(np.allclose(r, gamma(1.5) / gamma(2.25) * t**1.25))
     True
     """
-    y = _as_signal(y)
-    method = _choice(method, METHODS, "method")
-    return _core.frac_integral(y, _real(alpha, "alpha"), _real(dt, "dt"), method,
+    y = vector(y, "y", scalar=False)
+    method = choice(method, METHODS, "method")
+    return _core.frac_integral(y, real(alpha, "alpha"), real(dt, "dt"), method,
                                _memory(memory, dt))
 
 
@@ -187,7 +157,7 @@ def causal_convolution(w, y):
     >>> fracpp.causal_convolution([1.0, 1.0], [1.0, 2.0, 3.0]).tolist()
     [1.0, 3.0, 5.0]
     """
-    return _core.causal_convolution(_as_signal(w, "w"), _as_signal(y, "y"))
+    return _core.causal_convolution(vector(w, "w", scalar=False), vector(y, "y", scalar=False))
 
 
 def grunwald_letnikov_weights(order, n):
@@ -199,7 +169,7 @@ def grunwald_letnikov_weights(order, n):
     >>> fracpp.grunwald_letnikov_weights(2.0, 4).tolist()
     [1.0, -2.0, 1.0, 0.0]
     """
-    return _core.grunwald_letnikov_weights(_real(order, "order"), _count(n, "n"))
+    return _core.grunwald_letnikov_weights(real(order, "order"), integer(n, "n"))
 
 
 def lubich_weights(order, n, bdf_order=2):
@@ -207,11 +177,11 @@ def lubich_weights(order, n, bdf_order=2):
     polynomial of BDF ``bdf_order`` (1..6): Lubich's convolution-quadrature weights.
     ``order < 0`` gives integral weights. Computed by J.C.P. Miller's recurrence.
     """
-    return _core.lubich_weights(_real(order, "order"), _count(n, "n"),
-                                _count(bdf_order, "bdf_order"))
+    return _core.lubich_weights(real(order, "order"), integer(n, "n"),
+                                integer(bdf_order, "bdf_order"))
 
 
 def product_integration_weights(order, n):
     """Weights of the operator of order ``order`` (< 2; negative: integral) applied exactly to
     the piecewise-linear interpolant (lags 0 .. n-1, without the boundary term at t = 0)."""
-    return _core.product_integration_weights(_real(order, "order"), _count(n, "n"))
+    return _core.product_integration_weights(real(order, "order"), integer(n, "n"))

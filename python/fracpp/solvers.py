@@ -21,11 +21,12 @@ Methods (Garrappa 2018, Mathematics 6(2):16):
 """
 from __future__ import annotations
 
-import numbers
 
 import numpy as np
 
 from . import _core
+from ._core import FodeResult, LinearFodeResult, MultitermResult
+from ._validate import real
 
 __all__ = ["FodeResult", "LinearFodeResult", "MultitermResult", "linear_fode_exact",
            "solve_fode", "solve_linear_fode", "solve_multiterm"]
@@ -33,108 +34,12 @@ __all__ = ["FodeResult", "LinearFodeResult", "MultitermResult", "linear_fode_exa
 _METHODS = ("pi-pc", "pi-trapezoidal", "flmm2", "flmm2-bdf", "flmm2-trapezoidal")
 
 
-class FodeResult:
-    """Outcome of :func:`solve_fode`.
-
-    Attributes
-    ----------
-    t : ndarray, shape (n_times,)
-        Grid points (the steps computed before a failure when ``success`` is False).
-    y : ndarray, shape (n_states, n_times)
-        Solution.
-    success : bool
-        False when the solve stopped early (Newton not converging, non-finite or diverging
-        values).
-    message : str
-        The reason; names the step and time on failure.
-    nfev, njev : int
-        Right-hand-side evaluations (finite differences included) and Jacobian calls.
-    newton_iterations, max_newton_iterations : int
-        Newton iterations in total and in the worst step.
-    """
-
-    def __init__(self, d):
-        self.t = np.asarray(d["t"])
-        self.y = np.asarray(d["y"])
-        self.success = bool(d["success"])
-        self.message = str(d["message"])
-        self.nfev = int(d.get("nfev", 0))
-        self.njev = int(d.get("njev", 0))
-        self.newton_iterations = int(d.get("newton_iterations", 0))
-        self.max_newton_iterations = int(d.get("max_newton_iterations", 0))
-        self.status = 0 if self.success else -1
-
-    def __iter__(self):
-        return iter((self.t, self.y))
-
-    def __repr__(self):
-        return (f"FodeResult(success={self.success}, message={self.message!r}, "
-                f"n_times={self.t.size}, nfev={self.nfev})")
-
-
-class LinearFodeResult:
-    """Response of :func:`solve_linear_fode`; unpacks as ``t, y``.
-
-    Attributes
-    ----------
-    t : ndarray, shape (n_times,)
-    x : ndarray, shape (n_states, n_times)
-        States.
-    y : ndarray, shape (n_outputs, n_times)
-        Outputs ``C x + D u``.
-    success : bool
-    message : str
-    """
-
-    def __init__(self, d):
-        self.t = np.asarray(d["t"])
-        self.x = np.asarray(d["x"])
-        self.y = np.asarray(d["y"])
-        self.success = bool(d["success"])
-        self.message = str(d["message"])
-
-    time = property(lambda self: self.t)
-    states = property(lambda self: self.x)
-    outputs = property(lambda self: self.y)
-
-    def __iter__(self):
-        return iter((self.t, self.y))
-
-    def __repr__(self):
-        return f"LinearFodeResult(success={self.success}, n_times={self.t.size})"
-
-
-class MultitermResult:
-    """Solution of :func:`solve_multiterm`; unpacks as ``t, y`` (both 1-D)."""
-
-    def __init__(self, d):
-        self.t = np.asarray(d["t"])
-        self.y = np.asarray(d["y"])
-        self.success = bool(d["success"])
-        self.message = str(d["message"])
-
-    def __iter__(self):
-        return iter((self.t, self.y))
-
-    def __repr__(self):
-        return f"MultitermResult(success={self.success}, n_times={self.t.size})"
-
-
-def _number(x, name):
-    if isinstance(x, bool) or not isinstance(x, numbers.Real):
-        raise ValueError(f"{name} must be a real number, got {x!r}")
-    x = float(x)
-    if not np.isfinite(x):
-        raise ValueError(f"{name} must be finite, got {x}")
-    return x
-
-
 def _t_span(t_span):
     try:
         t0, t_end = t_span
     except (TypeError, ValueError):
         raise ValueError(f"t_span must be a pair (t0, t_end), got {t_span!r}") from None
-    t0, t_end = _number(t0, "t_span[0]"), _number(t_end, "t_span[1]")
+    t0, t_end = real(t0, "t_span[0]", finite=True), real(t_end, "t_span[1]", finite=True)
     if not t_end > t0:
         raise ValueError(f"t_span must be increasing (t_end > t0), got ({t0}, {t_end})")
     return t0, t_end
@@ -207,7 +112,7 @@ def solve_fode(fun, t_span, y0, alpha, dt, method="pi-trapezoidal", jac=None, ar
     if not isinstance(args, tuple):
         args = (args,)
     t0, t_end = _t_span(t_span)
-    dt = _number(dt, "dt")
+    dt = real(dt, "dt", finite=True)
     _method(method)
     y0 = np.asarray(y0, dtype=float)
     if y0.ndim == 0:
@@ -222,9 +127,8 @@ def solve_fode(fun, t_span, y0, alpha, dt, method="pi-trapezoidal", jac=None, ar
     if y0.shape[1] == 1 and np.all(np.isfinite(alpha)) and alpha.max() > 1 and alpha.max() < 2:
         raise ValueError("y0 must have shape (n, 2) when an order exceeds 1 "
                          "(column 1 holds the initial derivatives)")
-    return FodeResult(_core._solve_fode(fun, jac, tuple(args), t0, t_end, y0, alpha, dt, method,
-                                        int(corrector_iterations), int(newton_max_iterations),
-                                        float(newton_tol)))
+    return _core._solve_fode(fun, jac, tuple(args), t0, t_end, y0, alpha, dt, method,
+                             int(corrector_iterations), int(newton_max_iterations), float(newton_tol))
 
 
 def _system_call(A, B, C, D, alpha, t, u, x0, extra=None):
@@ -334,8 +238,8 @@ def solve_linear_fode(A, B=None, C=None, D=None, alpha=None, t=None, u=None, x0=
     method = m if m is not None else method
     A, B, C, D, t, u, x0, dt = _linear_args(A, B, C, D, t, u, x0, uniform=True)
     alpha = np.atleast_1d(np.asarray(alpha, dtype=float))
-    return LinearFodeResult(_core._solve_linear_fode(A, B, C, D, alpha, float(t[0]), float(dt),
-                                                     t.size, u, x0, _method(method)))
+    return _core._solve_linear_fode(A, B, C, D, alpha, float(t[0]), float(dt), t.size, u, x0,
+                                    _method(method))
 
 
 def linear_fode_exact(A, B=None, C=None, D=None, alpha=None, t=None, u=None, x0=None):
@@ -376,7 +280,7 @@ def linear_fode_exact(A, B=None, C=None, D=None, alpha=None, t=None, u=None, x0=
     A, B, C, D, alpha, t, u, x0, _ = _system_call(A, B, C, D, alpha, t, u, x0)
     A, B, C, D, t, u, x0, _ = _linear_args(A, B, C, D, t, u, x0, uniform=False)
     alpha = np.atleast_1d(np.asarray(alpha, dtype=float))
-    return LinearFodeResult(_core._linear_fode_exact(A, B, C, D, alpha, t, u, x0))
+    return _core._linear_fode_exact(A, B, C, D, alpha, t, u, x0)
 
 
 def solve_multiterm(coeffs, orders, rhs, t_span, initial, dt):
@@ -414,7 +318,7 @@ def solve_multiterm(coeffs, orders, rhs, t_span, initial, dt):
     True
     """
     t0, t_end = _t_span(t_span)
-    dt = _number(dt, "dt")
+    dt = real(dt, "dt", finite=True)
     t = np.asarray(_core._fode_grid(t0, t_end, dt))
     f = rhs(t) if callable(rhs) else rhs
     f = np.broadcast_to(np.asarray(f, dtype=float), t.shape).copy()
@@ -424,4 +328,4 @@ def solve_multiterm(coeffs, orders, rhs, t_span, initial, dt):
     initial = np.atleast_1d(np.asarray(initial, dtype=float))
     if coeffs.ndim != 1 or orders.ndim != 1 or initial.ndim != 1:
         raise ValueError("coeffs, orders and initial must be 1-D")
-    return MultitermResult(_core._solve_multiterm(coeffs, orders, f, t0, h, initial))
+    return _core._solve_multiterm(coeffs, orders, f, t0, h, initial)

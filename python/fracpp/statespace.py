@@ -11,7 +11,7 @@ import numpy as np
 from . import _core
 from .lti import Fotf, commensurate_order
 from .solvers import linear_fode_exact, solve_linear_fode
-from .stepper import _matrix
+from ._validate import matrix
 
 __all__ = ["FoStateSpace", "StateSpaceResponse", "ss", "tf2ss", "ss2tf"]
 
@@ -90,15 +90,15 @@ class FoStateSpace:
 
     def __init__(self, alpha, A, B, C, D=None):
         self.alpha = _alpha(alpha)
-        A = _matrix(A, "A")
+        A = matrix(A, "A")
         if A.shape[0] != A.shape[1] or A.size == 0:
             raise ValueError(f"A must be a non-empty square matrix, got shape {A.shape}")
         n = A.shape[0]
         b = np.asarray(B)
-        B = _matrix(b.reshape(-1, 1) if b.ndim == 1 else b, "B", rows=n)
-        C = _matrix(C, "C", cols=n)
+        B = matrix(b.reshape(-1, 1) if b.ndim == 1 else b, "B", rows=n)
+        C = matrix(C, "C", cols=n)
         m, p = B.shape[1], C.shape[0]
-        D = np.zeros((p, m)) if D is None else _matrix(D, "D")
+        D = np.zeros((p, m)) if D is None else matrix(D, "D")
         if D.shape != (p, m):
             if D.size == 1:
                 D = np.full((p, m), D.item())

@@ -9,28 +9,12 @@ right-hand side: the slow path, one Python call per evaluation).
 import numpy as np
 
 from . import _core
+from ._validate import matrix
 
 __all__ = ["PseudoStateSpace", "CallableFodeModel", "FractionalStepper", "kernel_soe", "simulate_rational",
            "RationalResponse"]
 
 
-def _matrix(value, name, rows=None, cols=None):
-    """A real, finite 2-D float array (1-D and scalars promoted), with optional shape checks."""
-    a = np.asarray(value)
-    if a.dtype == object or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
-        raise ValueError(f"{name} must be numeric, got dtype {a.dtype}")
-    if np.iscomplexobj(a):
-        raise ValueError(f"{name} must be real")
-    if a.ndim > 2:
-        raise ValueError(f"{name} must be at most 2-D, got shape {a.shape}")
-    m = np.atleast_2d(a.astype(float))
-    if rows is not None and m.shape[0] != rows:
-        raise ValueError(f"{name} must have {rows} rows, got shape {m.shape}")
-    if cols is not None and m.shape[1] != cols:
-        raise ValueError(f"{name} must have {cols} columns, got shape {m.shape}")
-    if not np.all(np.isfinite(m)):
-        raise ValueError(f"{name} must be finite")
-    return m
 
 
 def _orders(alpha, n_states):
@@ -62,15 +46,15 @@ class PseudoStateSpace:
     """
 
     def __init__(self, A, B, C, D=None, alpha=0.5):
-        self.A = _matrix(A, "A")
+        self.A = matrix(A, "A")
         n = self.A.shape[0]
         if self.A.shape != (n, n):
             raise ValueError(f"A must be square, got shape {self.A.shape}")
         B = np.asarray(B, dtype=float)
-        self.B = _matrix(B.reshape(-1, 1) if B.ndim == 1 else B, "B", rows=n)
-        self.C = _matrix(C, "C", cols=n)
+        self.B = matrix(B.reshape(-1, 1) if B.ndim == 1 else B, "B", rows=n)
+        self.C = matrix(C, "C", cols=n)
         self.D = (np.zeros((self.C.shape[0], self.B.shape[1])) if D is None
-                  else _matrix(D, "D", rows=self.C.shape[0], cols=self.B.shape[1]))
+                  else matrix(D, "D", rows=self.C.shape[0], cols=self.B.shape[1]))
         self.alpha = _orders(alpha, n)
 
     @property

@@ -181,7 +181,7 @@ def test_linear_dissertation_example_step(method):
     for tk in (2.0, 5.0, 10.0):
         assert r.y[0, int(round(tk / 0.005))] == pytest.approx(step_295_mp(tk), abs=2e-5)
     tt, yy = r
-    assert tt is r.t and yy is r.y
+    assert np.shares_memory(tt, r.t) and np.shares_memory(yy, r.y)  # views of the result, not copies
 
 
 def test_linear_integer_order_matches_python_control():

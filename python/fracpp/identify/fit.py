@@ -16,6 +16,7 @@ samples and is zero before ``t[0]`` (``u=None``: a unit step at ``t[0]``).
 import numpy as np
 
 from .. import _core
+from .._validate import vector
 from ..lti import Fotf
 
 __all__ = ["FitResult", "fit_model", "fit_fopdt", "fit_inverse_response", "fit_two_order",
@@ -25,13 +26,6 @@ __all__ = ["FitResult", "fit_model", "fit_fopdt", "fit_inverse_response", "fit_t
 STRUCTURES = ("fopdt", "inverse_response", "two_order")
 
 
-def _vec(x, name, n=None):
-    a = np.asarray(x, dtype=float)
-    if a.ndim != 1:
-        raise ValueError(f"{name} must be 1-D, got shape {a.shape}")
-    if n is not None and a.size != n:
-        raise ValueError(f"{name} must have {n} entries, got {a.size}")
-    return np.ascontiguousarray(a)
 
 
 def _structure(structure):
@@ -53,7 +47,7 @@ def _param_vector(structure, params):
         if missing or extra:
             raise ValueError(f"params must have the keys {names} (missing {missing}, unknown {extra})")
         return np.array([float(params[n]) for n in names])
-    return _vec(params, "params", len(names))
+    return vector(params, "params", size=len(names), scalar=False)
 
 
 def _partial(structure, value, name):
@@ -66,7 +60,7 @@ def _partial(structure, value, name):
         if unknown:
             raise ValueError(f"{name} has unknown parameter(s) {unknown}; expected names in {names}")
         return np.array([float(value.get(n, np.nan)) for n in names])
-    return _vec(value, name, len(names))
+    return vector(value, name, size=len(names), scalar=False)
 
 
 def structure_model(structure, params):
@@ -91,11 +85,11 @@ def model_step_response(structure, params, t):
     """Step response of a structure at times ``t`` from its closed form (Mittag-Leffler for
     fopdt and inverse_response, numerical inverse Laplace for two_order), point by point."""
     p = _param_vector(_structure(structure), params)
-    return np.asarray(_core.model_step_response(structure, p, _vec(t, "t")))
+    return np.asarray(_core.model_step_response(structure, p, vector(t, "t", scalar=False)))
 
 
 def _grid(t):
-    t = _vec(t, "t")
+    t = vector(t, "t", scalar=False)
     if t.size < 2:
         raise ValueError("t must have at least 2 samples")
     dt = (t[-1] - t[0]) / (t.size - 1)
@@ -109,13 +103,13 @@ def model_response(structure, params, t, u=None):
     step at ``t[0]``), through the tabulated step response and an FFT convolution."""
     p = _param_vector(_structure(structure), params)
     t, dt = _grid(t)
-    uu = np.empty(0) if u is None else _vec(u, "u", t.size)
+    uu = np.empty(0) if u is None else vector(u, "u", size=t.size, scalar=False)
     return np.asarray(_core.model_response(structure, p, dt, t.size, uu))
 
 
 def criterion_value(criterion, residual, dt):
     """ISE ``sum r^2 dt``, IAE ``sum |r| dt`` or ITAE ``sum t |r| dt`` (t from the first sample)."""
-    return float(_core.criterion_value(str(criterion), _vec(residual, "residual"), float(dt)))
+    return float(_core.criterion_value(str(criterion), vector(residual, "residual", scalar=False), float(dt)))
 
 
 def aic(sse, n, k):
@@ -236,8 +230,8 @@ def fit_model(structure, t, y, u=None, method="scan", criterion="ise", optimizer
     """
     structure = _structure(structure)
     t, _ = _grid(t)
-    y = _vec(y, "y", t.size)
-    uu = np.empty(0) if u is None else _vec(u, "u", t.size)
+    y = vector(y, "y", size=t.size, scalar=False)
+    uu = np.empty(0) if u is None else vector(u, "u", size=t.size, scalar=False)
     names = parameter_names(structure)
     lo = hi = np.empty(0)
     if bounds is not None:
@@ -311,7 +305,7 @@ def levy_pso(cost, lower, upper, initial=None, **options):
     ``options``: particles (30), iterations (200), inertia (0.72), cognitive (1.49), social
     (1.49), levy_index (1.5; 2 = Gaussian), levy_scale (0.01 of the box width), ftol_rel, stall,
     seed. The cost is a Python callable (one call per particle and iteration)."""
-    lo = _vec(lower, "lower")
-    hi = _vec(upper, "upper", lo.size)
-    x0 = np.empty(0) if initial is None else _vec(initial, "initial", lo.size)
+    lo = vector(lower, "lower", scalar=False)
+    hi = vector(upper, "upper", size=lo.size, scalar=False)
+    x0 = np.empty(0) if initial is None else vector(initial, "initial", size=lo.size, scalar=False)
     return PsoResult(_core.levy_pso(lambda x: float(cost(np.array(x))), lo, hi, x0, dict(options)))

@@ -3,23 +3,20 @@ input types of figure 3.13, and maximal-length pseudo-random binary sequences.""
 import numpy as np
 
 from .. import _core
+from .._validate import integer
 
 __all__ = ["stair_input", "gain_input", "figure_3_13_inputs", "prbs"]
 
 _KINDS = ("relative", "absolute", "potential")
 
 
-def _int(value, name, minimum):
-    if isinstance(value, bool) or int(value) != value or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
 
 
 def stair_input(u_low, u_high, n_steps, hold):
     """Stair ``u_low, u_low + du, ..., u_high`` (``n_steps`` steps, ``n_steps + 1`` levels,
     ``du = (u_high - u_low) / n_steps``), each level held ``hold`` samples (figure 3.14)."""
-    return np.asarray(_core.stair_input(float(u_low), float(u_high), _int(n_steps, "n_steps", 1),
-                                        _int(hold, "hold", 1)))
+    return np.asarray(_core.stair_input(float(u_low), float(u_high), integer(n_steps, "n_steps", 1),
+                                        integer(hold, "hold", 1)))
 
 
 def gain_input(kind, u_low, u_high, n_steps, hold):
@@ -31,8 +28,8 @@ def gain_input(kind, u_low, u_high, n_steps, hold):
     """
     if kind not in _KINDS:
         raise ValueError(f"kind must be one of {_KINDS}, got {kind!r}")
-    return np.asarray(_core.gain_input(kind, float(u_low), float(u_high), _int(n_steps, "n_steps", 1),
-                                       _int(hold, "hold", 1)))
+    return np.asarray(_core.gain_input(kind, float(u_low), float(u_high), integer(n_steps, "n_steps", 1),
+                                       integer(hold, "hold", 1)))
 
 
 def figure_3_13_inputs(u_low, u_high, n_steps, hold):
@@ -48,7 +45,7 @@ def prbs(n_bits, periods=1, hold=1, amplitude=1.0, offset=0.0):
     the circular autocorrelation of the +-1 sequence is 1 at lag 0 and ``-1/(2**n_bits - 1)`` at
     every other lag.
     """
-    s = np.asarray(_core.prbs(_int(n_bits, "n_bits", 2), _int(periods, "periods", 1), _int(hold, "hold", 1)))
+    s = np.asarray(_core.prbs(integer(n_bits, "n_bits", 2), integer(periods, "periods", 1), integer(hold, "hold", 1)))
     amplitude, offset = float(amplitude), float(offset)
     if not (np.isfinite(amplitude) and np.isfinite(offset)):
         raise ValueError("amplitude and offset must be finite")

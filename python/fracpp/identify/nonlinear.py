@@ -5,8 +5,8 @@ reference process (eqs. 5.9-5.10)."""
 import numpy as np
 
 from .. import _core
+from .._validate import vector
 from ..lti import Fotf
-from .fit import _vec
 from .inputs import gain_input
 
 __all__ = ["NonlinearGains", "nonlinear_gains", "stair_levels", "StairExperiment", "stair_experiment",
@@ -28,7 +28,7 @@ class NonlinearGains:
     """
 
     def __init__(self, u, y):
-        self._c = _core.NonlinearGains(_vec(u, "u"), _vec(y, "y"))
+        self._c = _core.NonlinearGains(vector(u, "u", scalar=False), vector(y, "y", scalar=False))
 
     u = property(lambda self: np.asarray(self._c.u))
     y = property(lambda self: np.asarray(self._c.y))
@@ -88,8 +88,8 @@ def stair_levels(u, y, tail_fraction=0.2):
     """Steady-state levels of a piecewise-constant input record: one entry per run of equal
     inputs with the input level, the mean output over the last ``tail_fraction`` of the run and
     its drift (|slope| x tail length). Returns a dict of arrays ``u, y, drift, start, length``."""
-    u = _vec(u, "u")
-    d = _core.stair_levels(u, _vec(y, "y", u.size), float(tail_fraction))
+    u = vector(u, "u", scalar=False)
+    d = _core.stair_levels(u, vector(y, "y", size=u.size, scalar=False), float(tail_fraction))
     return {k: np.asarray(v) for k, v in d.items()}
 
 
@@ -169,8 +169,8 @@ class HammersteinModel:
     input."""
 
     def __init__(self, u_nodes, y_nodes, T, alpha, L=0.0):
-        self.u_nodes = _vec(u_nodes, "u_nodes")
-        self.y_nodes = _vec(y_nodes, "y_nodes", self.u_nodes.size)
+        self.u_nodes = vector(u_nodes, "u_nodes", scalar=False)
+        self.y_nodes = vector(y_nodes, "y_nodes", size=self.u_nodes.size, scalar=False)
         self.T, self.alpha, self.L = float(T), float(alpha), float(L)
         self.gains = NonlinearGains(self.u_nodes, self.y_nodes)
 
@@ -185,7 +185,7 @@ class HammersteinModel:
     def simulate(self, u, dt):
         """Response on the grid ``n dt`` to the held input ``u``."""
         return np.asarray(_core.hammerstein_simulate(self.u_nodes, self.y_nodes, self.T, self.alpha, self.L,
-                                                     _vec(u, "u"), float(dt)))
+                                                     vector(u, "u", scalar=False), float(dt)))
 
     def __repr__(self):
         return (f"HammersteinModel(T={self.T:.6g}, alpha={self.alpha:.6g}, L={self.L:.6g}, "
@@ -216,11 +216,11 @@ def fit_hammerstein(t, u, y, u_nodes=None, alpha_grid=None, T_bounds=None, L_max
     ``(T, alpha, L)``; those are found by an order scan (``alpha_grid``, default 0.1..1.9) with
     a local search at each order and a joint polish. ``u_nodes`` default: the distinct input
     levels (at most 40), otherwise 11 equally spaced nodes."""
-    t = _vec(t, "t")
-    u = _vec(u, "u", t.size)
-    y = _vec(y, "y", t.size)
-    nodes = np.empty(0) if u_nodes is None else _vec(u_nodes, "u_nodes")
-    grid = np.empty(0) if alpha_grid is None else _vec(alpha_grid, "alpha_grid")
+    t = vector(t, "t", scalar=False)
+    u = vector(u, "u", size=t.size, scalar=False)
+    y = vector(y, "y", size=t.size, scalar=False)
+    nodes = np.empty(0) if u_nodes is None else vector(u_nodes, "u_nodes", scalar=False)
+    grid = np.empty(0) if alpha_grid is None else vector(alpha_grid, "alpha_grid", scalar=False)
     tmin, tmax = (0.0, 0.0) if T_bounds is None else (float(T_bounds[0]), float(T_bounds[1]))
     lmax = -1.0 if L_max is None else float(L_max)
     if L_max is not None and not lmax >= 0:
@@ -250,7 +250,7 @@ class ChuckHeater:
 
     def run(self, u):
         """Outputs after each input sample (the loop runs in C++)."""
-        return np.asarray(self._c.run(_vec(u, "u")))
+        return np.asarray(self._c.run(vector(u, "u", scalar=False)))
 
     def reset(self, u0=0.0):
         self._c.reset(float(u0))

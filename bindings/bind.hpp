@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 
 namespace fracpp::bindings {
+void bind_exceptions(pybind11::module_& m);
 void bind_common(pybind11::module_& m);
 void bind_special(pybind11::module_& m);
 void bind_calculus(pybind11::module_& m);

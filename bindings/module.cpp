@@ -12,9 +12,9 @@ void bind_common(py::module_& m) {
 }
 }  // namespace fracpp::bindings
 
-// std::invalid_argument and std::domain_error become ValueError through pybind11's defaults.
 PYBIND11_MODULE(_core, m) {
   m.doc() = "fracpp's C++ core. Private: import fracpp instead.";
+  fracpp::bindings::bind_exceptions(m);
   fracpp::bindings::bind_common(m);
   fracpp::bindings::bind_special(m);
   fracpp::bindings::bind_calculus(m);

@@ -13,6 +13,7 @@ void bind_lti(pybind11::module_& m);
 void bind_laplace(pybind11::module_& m);
 void bind_mimo(pybind11::module_& m);
 void bind_statespace(pybind11::module_& m);
+void bind_timeresp(pybind11::module_& m);
 void bind_identify_relay(pybind11::module_& m);
 void bind_identify_fit(pybind11::module_& m);
 void bind_peltier_protocol(pybind11::module_& m);

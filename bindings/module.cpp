@@ -25,6 +25,7 @@ PYBIND11_MODULE(_core, m) {
   fracpp::bindings::bind_laplace(m);
   fracpp::bindings::bind_mimo(m);
   fracpp::bindings::bind_statespace(m);
+  fracpp::bindings::bind_timeresp(m);
   fracpp::bindings::bind_identify_relay(m);
   fracpp::bindings::bind_identify_fit(m);
   fracpp::bindings::bind_peltier_protocol(m);

@@ -9,7 +9,8 @@ with the Gramians of definitions 23-24.
 import numpy as np
 
 from . import _core
-from .lti import Fotf, commensurate_order
+from ._response import StateSpaceResponse, TimeResponse
+from .lti import Fotf
 from .solvers import linear_fode_exact, solve_linear_fode
 from .stepper import _matrix
 
@@ -24,58 +25,6 @@ def _alpha(alpha):
     if not np.isfinite(a) or a <= 0 or a >= 2:
         raise ValueError(f"alpha must be in (0, 2), got {alpha}")
     return a
-
-
-class StateSpaceResponse:
-    """Time response of a :class:`FoStateSpace`; unpacks as ``t, y``.
-
-    Attributes
-    ----------
-    time : ndarray, shape (n_times,)
-    outputs : ndarray
-        ``(noutputs, n_times)`` for forced and initial responses, ``(noutputs, ninputs, n_times)``
-        for step responses (one trace per input); squeezed to ``(n_times,)`` for SISO when
-        ``squeeze`` is left at its default.
-    states : ndarray
-        Shaped like ``outputs`` with ``nstates`` in place of ``noutputs`` (never squeezed).
-    inputs : ndarray or None
-    success : bool
-    message : str
-    """
-
-    def __init__(self, time, outputs, states, inputs=None, success=True, message=""):
-        self.time = time
-        self.outputs = outputs
-        self.states = states
-        self.inputs = inputs
-        self.success = success
-        self.message = message
-
-    t = property(lambda self: self.time)
-    y = property(lambda self: self.outputs)
-    x = property(lambda self: self.states)
-
-    def __iter__(self):
-        return iter((self.time, self.outputs))
-
-    def plot(self, ax=None, **kwargs):
-        """Plot the outputs against time (matplotlib); returns the axes."""
-        import matplotlib.pyplot as plt
-        if ax is None:
-            _, ax = plt.subplots()
-        y = np.asarray(self.outputs)
-        traces = y.reshape(-1, y.shape[-1]) if y.ndim > 1 else y[None, :]
-        for k, row in enumerate(traces):
-            label = f"y{k}" if len(traces) > 1 else kwargs.get("label")
-            ax.plot(self.time, row, **{**kwargs, "label": label})
-        ax.set_xlabel("time")
-        ax.set_ylabel("output")
-        if len(traces) > 1:
-            ax.legend()
-        return ax
-
-    def __repr__(self):
-        return f"StateSpaceResponse(success={self.success}, n_times={np.size(self.time)})"
 
 
 class FoStateSpace:
@@ -201,7 +150,9 @@ class FoStateSpace:
         """Controllable canonical form of a commensurate, delay-free, proper transfer function.
 
         SISO Fotf: states in D^q, q the largest order of which every exponent is an integer
-        multiple (reduced below 2 if needed). ``b(sigma)/a(sigma)`` with ``sigma = s^q`` and monic
+        multiple, divided by the smallest integer that brings it below 2 (the fewest states; C++
+        ``fracpp::commensurate_realization``, lti/realization.hpp, which the time responses'
+        ``method="solver"`` uses too). ``b(sigma)/a(sigma)`` with ``sigma = s^q`` and monic
         ``a`` of degree n gives ``A`` the companion of ``a`` (last row ``-a_0 .. -a_{n-1}``),
         ``B = e_n``, ``C = [b_0 - a_0 b_n, ..., b_{n-1} - a_{n-1} b_n]``, ``D = b_n``.
 
@@ -210,32 +161,19 @@ class FoStateSpace:
         sums the blocks of row i). The realization is not minimal: its order is the sum of the
         elements' degrees.
         """
-        from .mimo import TfMatrix
-
-        if isinstance(G, TfMatrix):
-            rows = [[G[i, j] for j in range(G.ninputs)] for i in range(G.noutputs)]
-        elif isinstance(G, Fotf):
+        if isinstance(G, Fotf):
             rows = [[G]]
+        elif not isinstance(G, FoStateSpace) and all(hasattr(G, k) for k in ("noutputs", "ninputs", "__getitem__")):
+            rows = [[G[i, j] for j in range(G.ninputs)] for i in range(G.noutputs)]
         else:
             raise ValueError(f"G must be a fracpp.Fotf or fracpp.TfMatrix, got {type(G).__name__}")
-        elements = [g for r in rows for g in r]
-        q = _base_order(elements, max_denominator, tolerance)
-        blocks = [[_companion(g, q) for g in r] for r in rows]
-        n = sum(blk[0].shape[0] for r in blocks for blk in r)
-        if n == 0:
-            raise ValueError("G must have a denominator of positive degree (a static gain has no state)")
-        p, m = len(rows), len(rows[0])
-        A, B, C, D = np.zeros((n, n)), np.zeros((n, m)), np.zeros((p, n)), np.zeros((p, m))
-        k = 0
-        for i, r in enumerate(blocks):
-            for j, (a, b, c, d) in enumerate(r):
-                nk = a.shape[0]
-                A[k:k + nk, k:k + nk] = a
-                B[k:k + nk, j] = b[:, 0]
-                C[i, k:k + nk] = c[0]
-                D[i, j] = d
-                k += nk
-        return cls(q, A, B, C, D)
+        elements = []
+        for g in (g for r in rows for g in r):
+            if not isinstance(g, Fotf):
+                raise ValueError(f"elements must be fracpp.Fotf, got {type(g).__name__}")
+            elements.append(g._c)
+        r = _core.commensurate_realization(elements, len(rows), len(rows[0]), int(max_denominator), float(tolerance))
+        return cls(r.alpha, r.A, r.B, r.C, r.D)
 
     # --- controllability and observability (theorems 7-8) ------------------------------------------
     def controllability_matrix(self):
@@ -302,7 +240,7 @@ class FoStateSpace:
 
         Returns
         -------
-        StateSpaceResponse
+        TimeResponse
             ``outputs`` (noutputs, ninputs, n_times), squeezed to (n_times,) for SISO.
         """
         t = self._time(t)
@@ -326,14 +264,14 @@ class FoStateSpace:
             squeeze = self.issiso()
         if squeeze:
             y = np.squeeze(y)
-        return StateSpaceResponse(t, y, x, None, ok, msg)
+        return TimeResponse(t, y, None, ok, msg, method=method, title="step response", states=x)
 
     def forced_response(self, t, u=None, x0=None, method="pi-trapezoidal", squeeze=None):
         """Response to samples ``u`` (interpolated linearly, :func:`~fracpp.solve_linear_fode`)
         from Caputo initial state ``x0`` (shape (n,), or (n, 2) with x'(0) for alpha > 1).
         ``method="exact"`` treats ``u`` as held (piecewise constant) instead.
 
-        Returns a :class:`StateSpaceResponse` with ``outputs`` (noutputs, n_times), squeezed to
+        Returns a :class:`~fracpp.TimeResponse` with ``outputs`` (noutputs, n_times), squeezed to
         (n_times,) for single-output systems by default.
         """
         t = self._time(t)
@@ -346,7 +284,7 @@ class FoStateSpace:
             squeeze = self.noutputs == 1
         if squeeze:
             y = y[0]
-        return StateSpaceResponse(t, y, r.x, u, r.success, r.message)
+        return TimeResponse(t, y, u, r.success, r.message, method=method, title="forced response", states=r.x)
 
     def initial_response(self, t, x0, squeeze=None):
         """Free response ``x(t) = E_alpha(A t^alpha) x0`` (+ ``t E_{alpha,2}(A t^alpha) x0'`` for
@@ -405,53 +343,6 @@ def ss(alpha, A, B, C, D=None):
 
 
 ss.from_tf = FoStateSpace.from_tf
-
-
-def _element_orders(G, max_denominator, tolerance):
-    if not isinstance(G, Fotf):
-        raise ValueError(f"elements must be fracpp.Fotf, got {type(G).__name__}")
-    if G.delay != 0:
-        raise ValueError(f"G must have no delay (pseudo state space has none), got delay {G.delay}")
-    if not G.is_proper():
-        raise ValueError("G must be proper (highest numerator exponent <= highest denominator exponent)")
-    info = commensurate_order(G, max_denominator, tolerance)
-    if not info.commensurate:
-        raise ValueError("G must be commensurate (exponents rational multiples of one base order)")
-    return info.lambda_, np.concatenate((G.num_terms()[1], G.den_terms()[1]))
-
-
-def _base_order(elements, max_denominator, tolerance):
-    """Common base order q < 2 of the elements: exponents are p / lambda (definition 3) with lambda
-    the lcm over the elements; q = gcd(p) / lambda, divided by the smallest integer that brings it
-    below 2 (alpha must be in (0, 2))."""
-    orders = [_element_orders(g, max_denominator, tolerance) for g in elements]
-    lam = int(np.lcm.reduce([int(o[0]) for o in orders]))
-    p = np.concatenate([np.rint(o[1] * lam).astype(np.int64) for o in orders])
-    g = int(np.gcd.reduce(p))
-    if g == 0:
-        raise ValueError("G must have a denominator of positive degree (a static gain has no state)")
-    q = g / lam
-    return q / (int(np.floor(q / 2.0)) + 1) if q >= 2 else q
-
-
-def _companion(G, q):
-    """(A, B, C, D) of one element in sigma = s^q (an empty A for a static gain)."""
-    bc, be = G.num_terms()
-    ac, ae = G.den_terms()
-    kb, ka = np.rint(be / q).astype(np.int64), np.rint(ae / q).astype(np.int64)
-    n = int(ka.max())
-    a = np.zeros(n + 1)
-    np.add.at(a, ka, ac)
-    b = np.zeros(n + 1)
-    np.add.at(b, kb, bc)
-    b, a = b / a[n], a / a[n]
-    A, B = np.zeros((n, n)), np.zeros((n, 1))
-    if n:
-        A[:-1, 1:] = np.eye(n - 1)
-        A[-1] = -a[:n]
-        B[-1, 0] = 1.0
-    C = (b[:n] - a[:n] * b[n])[None, :]
-    return A, B, C, b[n]
 
 
 def tf2ss(G):

@@ -1,10 +1,14 @@
 """Time responses of fractional-order transfer functions: step, impulse, forced, inverse response.
 
-The responses work on any system object that meets fracpp's transfer-function contract:
-``sys(s)`` evaluates G(s) (delay factor included) at complex arrays, ``sys.delay`` is the delay L,
-``sys.without_delay()`` the same system with L = 0, and optionally ``sys.num_terms()`` /
-``sys.den_terms()`` return ``(coefficients, exponents)`` arrays and ``sys.is_proper()``. MIMO
-objects have ``noutputs``, ``ninputs`` and ``sys[i, j]`` SISO elements.
+The responses are computed in C++ (``fracpp::step_response`` and friends, lti/timeresp.hpp): a
+:class:`~fracpp.Fotf` or :class:`~fracpp.FotfSum` reaches the C++ function in one call, and a
+MIMO object's elements go in one call as well. Other objects meet fracpp's transfer-function
+contract: ``sys(s)`` evaluates G(s) (delay factor included) at complex arrays, ``sys.delay`` is the
+delay L, ``sys.without_delay()`` the same system with L = 0, and optionally ``sys.num_terms()`` /
+``sys.den_terms()`` return ``(coefficients, exponents)`` arrays (then they are converted to a C++
+Fotf) and ``sys.is_proper()``. An object without ``num_terms`` is inverted here by the Talbot
+quadrature on its ``sys(s)`` callback (the poles of G are then unknown). MIMO objects have
+``noutputs``, ``ninputs`` and ``sys[i, j]`` SISO elements.
 
 Method choice. The issue asks for the direct FODE solvers as the default; for the linear
 time-invariant responses here the numerical inverse Laplace transform is more accurate by orders of
@@ -12,105 +16,31 @@ magnitude (about 1e-12 on the dissertation's table 2.4 problems, against the O(d
 error of a time-stepping solver at the same grid), grid-free (each sample is computed
 independently, so delays shift exactly) and works for irrational orders. ``method="auto"``
 therefore selects it; ``method="solver"`` (the FractionalStepper on a pseudo state space in
-s^(1/lambda)) remains selectable for commensurate systems.
+s^q) remains selectable for commensurate systems.
 """
 import math
-from fractions import Fraction
 
 import numpy as np
 
-from .lti import FotfSum
-
 from . import _core
+from ._response import TimeResponse
+from .statespace import FoStateSpace
 
 __all__ = ["TimeResponse", "step_response", "impulse_response", "forced_response",
            "inverse_response_metrics", "inverse_response_map", "plot_inverse_response_map"]
 
 _METHODS = ("auto", "nilt", "dehoog", "solver", "rational")
-
-
-class TimeResponse:
-    """Result of a time response, shaped like python-control's ``TimeResponseData``.
-
-    Attributes
-    ----------
-    time : ndarray, shape (ntimes,)
-    outputs : ndarray
-        SISO: (ntimes,). MIMO step/impulse: (noutputs, ninputs, ntimes). MIMO forced:
-        (noutputs, ntimes).
-    inputs : ndarray or None
-        The input samples (forced response), or None.
-    success : bool
-        False when the method's own error estimate exceeds its tolerance somewhere.
-    message : str
-    error_estimate : ndarray or None
-        Per-sample error estimate of the inverse Laplace methods (same shape as outputs).
-    method : str
-        The method actually used.
-
-    ``t, y = response`` unpacks time and outputs.
-    """
-
-    def __init__(self, time, outputs, inputs=None, success=True, message="", error_estimate=None,
-                 method="", title=""):
-        self.time = time
-        self.outputs = outputs
-        self.inputs = inputs
-        self.success = bool(success)
-        self.message = message
-        self.error_estimate = error_estimate
-        self.method = method
-        self.title = title
-
-    def __iter__(self):
-        return iter((self.time, self.outputs))
-
-    def __repr__(self):
-        return (f"TimeResponse(ntimes={self.time.size}, outputs shape={self.outputs.shape}, "
-                f"method={self.method!r}, success={self.success})")
-
-    def plot(self, ax=None, **kwargs):
-        """Plot the outputs against time with matplotlib; returns the axes (an array for MIMO)."""
-        import matplotlib.pyplot as plt
-        y = self.outputs
-        if y.ndim <= 1 or y.ndim == 2:
-            if ax is None:
-                _, ax = plt.subplots()
-            for row in np.atleast_2d(y):
-                ax.plot(self.time, row, **kwargs)
-            ax.set_xlabel("time")
-            ax.set_ylabel("output")
-            if self.title:
-                ax.set_title(self.title)
-            ax.grid(True)
-            return ax
-        no, ni = y.shape[:2]
-        if ax is None:
-            _, ax = plt.subplots(no, ni, squeeze=False, sharex=True)
-        for i in range(no):
-            for j in range(ni):
-                ax[i, j].plot(self.time, y[i, j], **kwargs)
-                ax[i, j].set_title(f"y{i} <- u{j}", fontsize="small")
-                ax[i, j].grid(True)
-        for j in range(ni):
-            ax[-1, j].set_xlabel("time")
-        return ax
+_CORE_SISO = (_core.Fotf, _core.FotfSum)
 
 
 def _timepts(timepts):
+    """Times as a float array (a scalar is a final time: 1001 points from 0); the values are
+    validated in C++."""
     t = np.asarray(timepts, dtype=float)
     if t.ndim == 0:
-        if not (np.isfinite(t) and t > 0):
-            raise ValueError(f"timepts as a final time must be finite and > 0, got {float(t)}")
-        return np.linspace(0.0, float(t), 1001)
+        return _core.default_times(float(t))
     if t.ndim != 1:
         raise ValueError(f"timepts must be 1-D, got shape {t.shape}")
-    if t.size == 0:
-        raise ValueError("timepts must not be empty")
-    if not np.all(np.isfinite(t)):
-        raise ValueError(f"timepts must be finite, element {int(np.argmin(np.isfinite(t)))} is not")
-    if np.any(t < 0):
-        raise ValueError(f"timepts must be >= 0, element {int(np.argmax(t < 0))} is {t[t < 0][0]}")
     return t
 
 
@@ -118,38 +48,20 @@ def _is_mimo(sys):
     return hasattr(sys, "noutputs") and hasattr(sys, "ninputs") and (sys.noutputs, sys.ninputs) != (1, 1)
 
 
-def _terms(sys):
-    if hasattr(sys, "num_terms") and hasattr(sys, "den_terms"):
-        b, beta = (np.asarray(x, dtype=float).ravel() for x in sys.num_terms())
-        a, alpha = (np.asarray(x, dtype=float).ravel() for x in sys.den_terms())
-        return b, beta, a, alpha
+def _core_siso(g):
+    """The C++ element of a fracpp system (its ``_c``), a C++ Fotf built from ``num_terms()`` /
+    ``den_terms()`` and ``delay``, or None for an object that only evaluates."""
+    c = getattr(g, "_c", g)
+    if isinstance(c, _CORE_SISO):
+        return c
+    if hasattr(g, "num_terms") and hasattr(g, "den_terms"):
+        delay = float(getattr(g, "delay", 0.0) or 0.0)
+        if not np.isfinite(delay) or delay < 0:
+            raise ValueError(f"sys.delay must be finite and >= 0, got {delay}")
+        b, beta = (np.asarray(x, dtype=float).ravel() for x in g.num_terms())
+        a, alpha = (np.asarray(x, dtype=float).ravel() for x in g.den_terms())
+        return _core.Fotf(b, beta, a, alpha, delay)
     return None
-
-
-def _degree(c, x):
-    nz = c != 0
-    return float(np.max(x[nz])) if np.any(nz) else -np.inf
-
-
-def _check_proper(sys, terms, s_power, what):
-    """Raise when the response to be computed contains a distribution at t = 0.
-
-    The response is the inverse transform of G(s) / s^k. When G(s) / s^k does not vanish at
-    infinity (degree(num) >= degree(den) + k) the inverse contains a Dirac impulse (or its
-    fractional derivatives, a finite-part distribution) at t = 0 that no array of samples can
-    represent; the biproper impulse response (degree equal, k = 0) is allowed and returns the
-    regular part for t > 0 (the term D delta(t) is left out, as python-control does).
-    """
-    if terms is not None:
-        b, beta, a, alpha = terms
-        excess = _degree(b, beta) - _degree(a, alpha) - s_power
-        if (s_power == 0 and excess > 1e-12) or (s_power > 0 and excess >= -1e-12):
-            raise ValueError(
-                f"the system is not proper (numerator order {_degree(b, beta):g} > denominator order "
-                f"{_degree(a, alpha):g}): its {what} response contains a distribution (an impulse or "
-                f"a fractional derivative of one) at t = 0 and cannot be sampled")
-    elif hasattr(sys, "is_proper") and not sys.is_proper():
-        raise ValueError(f"the system is not proper: its {what} response contains a distribution at t = 0")
 
 
 def _method(method):
@@ -158,43 +70,54 @@ def _method(method):
     return method
 
 
-def _siso_inverse(sys, t, s_power, method, nodes=0, tol=1e-8):
-    """Inverse Laplace of G(s) / s^s_power at t >= 0 with the delay shifted exactly.
+def _shape(y, r, mimo):
+    """A C++ result's (traces, ntimes) array in the Python layout."""
+    if y is None:
+        return None
+    if not mimo:
+        return y.reshape(-1)
+    if r.kind == _core.ResponseKind.forced:
+        return y
+    return y.reshape(r.noutputs, r.ninputs, -1)
+
+
+def _result(r, t, mimo, title, inputs=None):
+    return TimeResponse(t, _shape(r.outputs, r, mimo), inputs, r.success, r.message,
+                        _shape(r.error_estimate, r, mimo), r.method, title)
+
+
+def _check_proper_generic(sys, what):
+    if hasattr(sys, "is_proper") and not sys.is_proper():
+        raise ValueError(f"the system is not proper: its {what} response contains a distribution at t = 0")
+
+
+def _generic_inverse(sys, t, s_power, method, nodes, tol):
+    """Inverse Laplace of G(s) / s^s_power at t >= 0 for an object that only evaluates G(s):
+    Talbot quadrature on its callback, the delay shifted exactly.
 
     Returns (y, error_estimate, success, message, method_used)."""
+    if method == "dehoog":
+        raise ValueError("method='dehoog' needs sys.num_terms() and sys.den_terms()")
+    if method in ("solver", "rational"):
+        raise ValueError(f"method={method!r} needs sys.num_terms() and sys.den_terms()")
     delay = float(getattr(sys, "delay", 0.0) or 0.0)
     if not np.isfinite(delay) or delay < 0:
         raise ValueError(f"sys.delay must be finite and >= 0, got {delay}")
     g = sys.without_delay() if delay > 0 and hasattr(sys, "without_delay") else sys
     if delay > 0 and g is sys:
         raise ValueError("a delayed system must provide without_delay()")
-    terms = _terms(g)
-    tt = t - delay
     y = np.zeros_like(t)
     err = np.zeros_like(t)
-    on = tt >= 0 if delay == 0 else tt > 0
     # At t = L exactly the delayed response takes its initial value (limit from the right).
-    at_delay = (tt == 0) if delay > 0 else np.zeros_like(t, dtype=bool)
-    if at_delay.any():
-        on = on | at_delay
+    on = t - delay >= 0
     if not on.any():
         return y, err, True, "all samples before the delay", "nilt"
-    ton = np.maximum(tt[on], 0.0)
-    if method in ("auto", "nilt", "dehoog"):
-        which = "dehoog" if method == "dehoog" else "talbot"
-        if terms is not None:
-            r = _core.invert_laplace_fo(*terms, s_power, ton, which, nodes, 0.0, tol)
-            y[on], err[on] = r["f"], r["error_estimate"]
-            return y, err, r["success"], r["message"], "nilt" if which == "talbot" else "dehoog"
-        if which == "dehoog":
-            raise ValueError("method='dehoog' needs sys.num_terms() and sys.den_terms()")
-        f, e = _generic_talbot(g, ton, s_power, nodes or 16)
-        y[on], err[on] = f, e
-        ok = bool(np.all(e <= tol * max(1.0, float(np.max(np.abs(f), initial=0.0)))))
-        msg = ("converged" if ok else "accuracy not assured") + \
-            "; poles of G off the negative real axis are unknown for a system without num_terms()"
-        return y, err, ok, msg, "nilt"
-    raise ValueError(f"method {method!r} is not available for this response")
+    f, e = _generic_talbot(g, np.maximum(t[on] - delay, 0.0), s_power, nodes or 16)
+    y[on], err[on] = f, e
+    ok = bool(np.all(e <= tol * max(1.0, float(np.max(np.abs(f), initial=0.0)))))
+    msg = ("converged" if ok else "accuracy not assured") + \
+        "; poles of G off the negative real axis are unknown for a system without num_terms()"
+    return y, err, ok, msg, "nilt"
 
 
 def _generic_talbot(g, t, s_power, nodes):
@@ -224,61 +147,91 @@ def _generic_talbot(g, t, s_power, nodes):
     return out, est
 
 
-def _siso(g, t, s_power, method, nodes, tol):
-    """_siso_inverse, term by term for an exact sum of differently delayed terms (FotfSum):
-    each term is a Fotf with known poles, and the sum is exact by linearity."""
-    if not isinstance(g, FotfSum):
-        return _siso_inverse(g, t, s_power, method, nodes, tol)
-    y, e, ok, msgs, used = 0.0, 0.0, True, [], ""
-    for k, term in enumerate(g.terms):
-        yk, ek, sk, mk, used = _siso_inverse(term, t, s_power, method, nodes, tol)
-        y, e, ok = y + yk, e + np.abs(ek), ok and bool(sk)
-        if not sk:
-            msgs.append(f"term {k}: {mk}")
-    return y, e, ok, "; ".join(msgs) or "converged", used
+def _generic_forced(g, t, u, method, nodes, tol):
+    # The C++ forced response (lti/timeresp.hpp) for a callback-only object: y = u0 S(t) +
+    # sum_k dm_k R(t - t_k), S and R its step and ramp responses, dm_k the slope changes of the
+    # piecewise-linear input; the sum an FFT convolution.
+    if t.size < 2:
+        raise ValueError("forced_response needs at least 2 time points")
+    dt = np.diff(t)
+    if np.any(dt <= 0):
+        raise ValueError("timepts must be strictly increasing for forced_response")
+    if np.max(np.abs(dt - dt.mean())) > 1e-9 * max(1.0, abs(t[-1])):
+        raise ValueError("timepts must be uniformly spaced for forced_response")
+    _check_proper_generic(g, "forced")
+    tau = t - t[0]
+    S, eS, okS, mS, used = _generic_inverse(g, tau, 1, method, nodes, tol)
+    R, eR, okR, mR, _ = _generic_inverse(g, tau, 2, method, nodes, tol)
+    m = np.diff(u) / dt.mean()
+    dm = np.diff(np.concatenate(([0.0], m)))
+    n = t.size
+    nfft = 1 << int(np.ceil(np.log2(2 * n)))
+    conv = np.fft.irfft(np.fft.rfft(dm, nfft) * np.fft.rfft(R, nfft), nfft)[:n]
+    ok = okS and okR
+    return u[0] * S + conv, abs(u[0]) * eS + np.convolve(np.abs(dm), eR)[:n], ok, mS if ok else mS + "; " + mR, used
 
 
-def _response(sys, timepts, s_power, method, what, nodes, tol):
-    t = _timepts(timepts)
-    method = _method(method)
-    if method in ("solver", "rational"):
-        if s_power != 1:
-            raise ValueError(f"method={method!r} is available for step and forced responses only")
-        if not _is_mimo(sys):
-            r = forced_response(sys, t, np.ones_like(t), method=method)
-            return TimeResponse(t, r.outputs, None, r.success, r.message, None, r.method, f"{what} response")
-        y = np.empty((sys.noutputs, sys.ninputs, t.size))
-        ok, msgs = True, []
-        for i in range(sys.noutputs):
-            for j in range(sys.ninputs):
-                y[i, j], _, s, m, _ = _forced_solver(sys[i, j], t, np.ones_like(t), method)
-                ok &= bool(s)
-                if not s:
-                    msgs.append(f"[{i}, {j}]: {m}")
-        return TimeResponse(t, y, None, ok, "; ".join(msgs) or "converged", None, method, f"{what} response")
-    if _is_mimo(sys):
-        no, ni = sys.noutputs, sys.ninputs
-        y = np.empty((no, ni, t.size))
-        e = np.empty_like(y)
-        ok, msgs, used = True, [], ""
-        for i in range(no):
-            for j in range(ni):
-                g = sys[i, j]
-                _check_proper(g, _terms(g), s_power, what)
-                y[i, j], e[i, j], s, m, used = _siso(g, t, s_power, method, nodes, tol)
-                ok &= bool(s)
-                if not s:
-                    msgs.append(f"[{i}, {j}]: {m}")
-        return TimeResponse(t, y, None, ok, "; ".join(msgs) or "converged", e, used, f"{what} response")
-    _check_proper(sys, _terms(sys), s_power, what)
-    y, e, ok, msg, used = _siso(sys, t, s_power, method, nodes, tol)
-    return TimeResponse(t, y, None, ok, msg, e, used, f"{what} response")
+def _one(g, c, t, what, method, nodes, tol, u=None):
+    """One element (SISO) as (y, err, success, message, method): C++ when c is not None."""
+    if c is not None:
+        if what == "forced":
+            r = _core.forced_response(c, t, u, method, nodes, tol)
+        else:
+            r = (_core.step_response if what == "step" else _core.impulse_response)(c, t, method, nodes, tol)
+        e = r.error_estimate
+        return r.outputs[0], None if e is None else e[0], r.success, r.message, r.method
+    if what == "forced":
+        return _generic_forced(g, t, u, method, nodes, tol)
+    if what == "impulse" and method in ("solver", "rational"):
+        raise ValueError(f"method={method!r} is available for step and forced responses only")
+    _check_proper_generic(g, what)
+    return _generic_inverse(g, t, 1 if what == "step" else 0, method, nodes, tol)
 
 
-def _is_state_space(sys):
-    from .statespace import FoStateSpace
-
-    return isinstance(sys, FoStateSpace)
+def _response(sys, t, what, method, nodes, tol, u=None):
+    title = f"{what} response"
+    mimo = _is_mimo(sys)
+    if mimo:
+        elements = [sys[i, j] for i in range(sys.noutputs) for j in range(sys.ninputs)]
+    elif hasattr(sys, "noutputs") and not hasattr(sys, "num_terms") and not isinstance(getattr(sys, "_c", None), _CORE_SISO):
+        elements = [sys[0, 0]]   # a 1 x 1 matrix: its element
+    else:
+        elements = [sys]
+    cores = [_core_siso(g) for g in elements]
+    if all(c is not None for c in cores):
+        if not mimo:
+            if what == "forced":
+                r = _core.forced_response(cores[0], t, u[0], method, nodes, tol)
+            else:
+                r = (_core.step_response if what == "step" else _core.impulse_response)(cores[0], t, method, nodes, tol)
+        elif what == "forced":
+            r = _core.forced_response(cores, sys.noutputs, sys.ninputs, t, u, method, nodes, tol)
+        else:
+            fn = _core.step_response if what == "step" else _core.impulse_response
+            r = fn(cores, sys.noutputs, sys.ninputs, t, method, nodes, tol)
+        return _result(r, t, mimo, title, None if what != "forced" else u if mimo else u[0])
+    # Some element only evaluates G(s): element by element, the callback ones in Python.
+    _core.validate_times(t)
+    if not mimo:
+        y, e, ok, msg, used = _one(elements[0], None, t, what, method, nodes, tol, None if u is None else u[0])
+        return TimeResponse(t, y, None if u is None else u[0], ok, msg, e, used, title)
+    no, ni = sys.noutputs, sys.ninputs
+    shape = (no, t.size) if what == "forced" else (no, ni, t.size)
+    y, err = np.zeros(shape), np.zeros(shape)
+    ok, msgs, used = True, [], method
+    for k, (g, c) in enumerate(zip(elements, cores)):
+        i, j = divmod(k, ni)
+        yk, ek, s, m, used = _one(g, c, t, what, method, nodes, tol, None if u is None else u[j])
+        ek = np.zeros_like(yk) if ek is None else ek
+        if what == "forced":
+            y[i] += yk
+            err[i] += ek
+        else:
+            y[i, j], err[i, j] = yk, ek
+        ok &= bool(s)
+        if not s:
+            msgs.append(f"[{i}, {j}]: {m}")
+    return TimeResponse(t, y, u if what == "forced" else None, ok, "; ".join(msgs) or "converged", err, used, title)
 
 
 def _state_space_times(timepts):
@@ -333,9 +286,9 @@ def step_response(sys, timepts, method="auto", nodes=0, tol=1e-8):
     --------
     >>> t, y = fracpp.step_response(G, np.arange(0, 10.001, 0.05))
     """
-    if _is_state_space(sys):
+    if isinstance(sys, FoStateSpace):
         return sys.step_response(_state_space_times(timepts), **_state_space_method(method))
-    return _response(sys, timepts, 1, method, "step", nodes, tol)
+    return _response(sys, _timepts(timepts), "step", _method(method), nodes, tol)
 
 
 def impulse_response(sys, timepts, method="auto", nodes=0, tol=1e-8):
@@ -346,99 +299,10 @@ def impulse_response(sys, timepts, method="auto", nodes=0, tol=1e-8):
     regular part for t > 0 (its D delta(t) term is not representable by samples); an improper G
     raises ValueError. Methods "solver"/"rational" are not available for impulses.
     """
-    if _is_state_space(sys):
+    if isinstance(sys, FoStateSpace):
         # C (s^alpha I - A)^-1 B + D inverted as a transfer function (exact in s^alpha).
         sys = sys.to_tf()
-    return _response(sys, timepts, 0, method, "impulse", nodes, tol)
-
-
-def _uniform_dt(t):
-    if t.size < 2:
-        raise ValueError("forced_response needs at least 2 time points")
-    dt = np.diff(t)
-    if np.any(dt <= 0):
-        raise ValueError("timepts must be strictly increasing for forced_response")
-    if np.max(np.abs(dt - dt.mean())) > 1e-9 * max(1.0, abs(t[-1])):
-        raise ValueError("timepts must be uniformly spaced for forced_response")
-    return float(dt.mean())
-
-
-def _forced_nilt(g, t, u, method, nodes, tol):
-    # Piecewise-linear input (python-control's convention): u = u0 H(t) + sum_k dm_k ramp(t - t_k)
-    # with dm_k the slope changes, so y = u0 S(t) + sum_k dm_k R(t - t_k), S and R the step and ramp
-    # responses (inverse transforms of G/s and G/s^2, computed to ~1e-12). On a uniform grid the
-    # sum is a discrete convolution, done by FFT. Exact for piecewise-linear inputs.
-    dt = _uniform_dt(t)
-    tau = t - t[0]
-    _check_proper(g, _terms(g), 1, "forced")
-    S, eS, okS, mS, used = _siso_inverse(g, tau, 1, method, nodes, tol)
-    R, eR, okR, mR, _ = _siso_inverse(g, tau, 2, method, nodes, tol)
-    m = np.diff(u) / dt
-    dm = np.diff(np.concatenate(([0.0], m)))
-    n = t.size
-    nfft = 1 << int(np.ceil(np.log2(2 * n)))
-    conv = np.fft.irfft(np.fft.rfft(dm, nfft) * np.fft.rfft(R, nfft), nfft)[:n]
-    y = u[0] * S + conv
-    err = abs(u[0]) * eS + np.convolve(np.abs(dm), eR)[:n]
-    ok = okS and okR
-    return y, err, ok, mS if ok else (mS + "; " + mR), used
-
-
-def _commensurate_ss(g):
-    """Controllable canonical pseudo state space in w = s^q of a delay-free commensurate G."""
-    terms = _terms(g)
-    if terms is None:
-        raise ValueError("method='solver' needs sys.num_terms() and sys.den_terms()")
-    b, beta, a, alpha = terms
-    exps = np.concatenate((beta[b != 0], alpha[a != 0]))
-    fr = [Fraction(float(x)).limit_denominator(1000) for x in exps]
-    if any(abs(float(f) - x) > 1e-9 for f, x in zip(fr, exps)):
-        raise ValueError("method='solver' needs commensurate orders (rational within 1e-9, denominators <= 1000)")
-    den_lcm = 1
-    for f in fr:
-        den_lcm = den_lcm * f.denominator // np.gcd(den_lcm, f.denominator)
-    num_gcd = 0
-    for f in fr:
-        num_gcd = np.gcd(num_gcd, f.numerator * (den_lcm // f.denominator))
-    q = num_gcd / den_lcm if num_gcd else 1.0
-    while q >= 2.0:
-        q /= 2.0
-    A_poly = np.zeros(int(round(_degree(a, alpha) / q)) + 1)
-    for c, x in zip(a, alpha):
-        A_poly[int(round(x / q))] += c
-    B_poly = np.zeros(A_poly.size)
-    for c, x in zip(b, beta):
-        k = int(round(x / q))
-        if k >= A_poly.size:
-            raise ValueError("method='solver' needs a proper system")
-        B_poly[k] += c
-    n = A_poly.size - 1
-    if n == 0:
-        raise ValueError("method='solver' needs a dynamic system (denominator order > 0)")
-    an = A_poly[-1]
-    A_poly, B_poly = A_poly / an, B_poly / an
-    A = np.zeros((n, n))
-    A[:-1, 1:] = np.eye(n - 1)
-    A[-1, :] = -A_poly[:-1]
-    B = np.zeros((n, 1))
-    B[-1, 0] = 1.0
-    C = (B_poly[:-1] - A_poly[:-1] * B_poly[-1]).reshape(1, n)
-    D = np.array([[B_poly[-1]]])
-    return A, B, C, D, q
-
-
-def _forced_solver(g, t, u, method):
-    from .stepper import FractionalStepper, PseudoStateSpace, simulate_rational
-    if float(getattr(g, "delay", 0.0) or 0.0) > 0:
-        raise ValueError(f"method={method!r} needs a delay-free system (use method='nilt')")
-    A, B, C, D, q = _commensurate_ss(g)
-    if method == "solver":
-        dt = _uniform_dt(t)
-        st = FractionalStepper(PseudoStateSpace(A, B, C, D, alpha=q), dt=dt)
-        y = np.asarray(st.run(u.reshape(1, -1))).reshape(-1)
-        return y, None, True, f"FractionalStepper on a {A.shape[0]}-state pseudo state space, order {q:g}", "solver"
-    r = simulate_rational(PseudoStateSpace(A, B, C, D, alpha=q), t, u.reshape(1, -1))
-    return np.asarray(r.outputs).reshape(-1), None, bool(r.success), str(r.message), "rational"
+    return _response(sys, _timepts(timepts), "impulse", _method(method), nodes, tol)
 
 
 def forced_response(sys, timepts, inputs, method="auto", nodes=0, tol=1e-8):
@@ -465,38 +329,18 @@ def forced_response(sys, timepts, inputs, method="auto", nodes=0, tol=1e-8):
     TimeResponse
         outputs (ntimes,) for SISO, (noutputs, ntimes) for MIMO; inputs as given.
     """
-    if _is_state_space(sys):
+    if isinstance(sys, FoStateSpace):
         return sys.forced_response(_state_space_times(timepts), inputs, **_state_space_method(method))
     t = _timepts(timepts)
     method = _method(method)
     u = np.asarray(inputs, dtype=float)
-    mimo = _is_mimo(sys)
-    ni = sys.ninputs if mimo else 1
+    ni = sys.ninputs if _is_mimo(sys) else 1
     u2 = u.reshape(1, -1) if u.ndim == 1 else u
     if u2.ndim != 2 or u2.shape != (ni, t.size):
         raise ValueError(f"inputs must have shape ({ni}, {t.size}) (or ({t.size},) for one input), got {u.shape}")
-    if not np.all(np.isfinite(u2)):
-        raise ValueError("inputs must be finite")
-
-    def one(g, row):
-        if method in ("solver", "rational"):
-            return _forced_solver(g, t, row, method)
-        return _forced_nilt(g, t, row, method, nodes, tol)
-
-    if not mimo:
-        y, e, ok, msg, used = one(sys, u2[0])
-        return TimeResponse(t, y, u, ok, msg, e, used, "forced response")
-    no = sys.noutputs
-    y = np.zeros((no, t.size))
-    ok, msgs, used = True, [], ""
-    for i in range(no):
-        for j in range(ni):
-            yi, _, s, m, used = one(sys[i, j], u2[j])
-            y[i] += yi
-            ok &= bool(s)
-            if not s:
-                msgs.append(f"[{i}, {j}]: {m}")
-    return TimeResponse(t, y, u, ok, "; ".join(msgs) or "converged", None, used, "forced response")
+    r = _response(sys, t, "forced", method, nodes, tol, u2)
+    r.inputs = u
+    return r
 
 
 def _first_crossing(t, y, level):
@@ -545,6 +389,7 @@ def inverse_response_metrics(K, b, beta, a2, a1, alpha, t, settling_band=0.02):
     if not (alpha > 0 and 0 <= beta < 2 * alpha):
         raise ValueError(f"orders must satisfy alpha > 0 and 0 <= beta < 2 alpha, got alpha={alpha}, beta={beta}")
     t = _timepts(t)
+    _core.validate_times(t)
     if np.any(np.diff(t) <= 0):
         raise ValueError("t must be strictly increasing")
     r = _core.invert_laplace_fo(np.array([-K * b, K]), np.array([beta, 0.0]), np.array([a2, a1, 1.0]),

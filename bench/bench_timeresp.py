@@ -4,12 +4,19 @@ subtraction, dehoog) against closed forms or an mpmath (30-digit Talbot) referen
 with python-control on 1/(s+1) and with the first-order Grunwald-Letnikov simulation of
 den(D) y = num(D) u that the surveyed toolboxes use (FOMCON's default) at several Ts.
 
+Then the Python-visible time of ``step_response`` / ``forced_response`` on fracpp's own objects (a
+delayed FO Fotf, a FotfSum, a 2 x 2 matrix of FO elements with delays), the figures to compare
+before and after the responses moved into C++ (lti/timeresp.hpp): run this file once with the
+package of the commit before the move and once with the current one (``--timing-only`` skips the
+accuracy tables).
+
 Run: ``.venv/bin/python bench/bench_timeresp.py`` (about half a minute; the mpmath references and
 the O(N^2) G-L runs at small Ts take most of it).
 """
 from __future__ import annotations
 
 import math
+import sys
 import time
 
 import mpmath
@@ -86,16 +93,68 @@ PROBLEMS = [
 ]
 
 
-def timed(fn, repeat=5):
+def timed(fn, repeat=5, clock=time.perf_counter):
     best = np.inf
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = clock()
         out = fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, clock() - t0)
     return out, best
 
 
+def cpu_timed(fn, repeat=20):
+    """Best-of-repeat process CPU time: stable on a loaded machine (every call is single-threaded)."""
+    return timed(fn, repeat, time.process_time)
+
+
+def python_visible_timing():
+    """Best-of-20 CPU milliseconds per call of the public functions on fracpp objects."""
+    T = np.round(np.arange(0.0, 10.0 + 1e-9, 0.05), 10)
+    G = fracpp.tf("12.8*exp(-s)/(16.7*s^0.5 + 1)")
+    Gsum = fracpp.tf("exp(-s)/(s+1)") + fracpp.tf("2*exp(-3*s)/(s^0.5+1)")
+    P = fracpp.tf_matrix([["12.8*exp(-s)/(16.7*s^0.5+1)", "-18.9*exp(-3*s)/(21*s^0.9+1)"],
+                          ["6.6*exp(-7*s)/(10.9*s^1.1+1)", "-19.4*exp(-3*s)/(14.4*s+1)"]])
+    T1 = np.linspace(0.0, 50.0, 1001)
+    u = np.sin(0.3 * T1)
+    cases = [
+        ("step_response(Fotf FO + delay), 201 points", lambda: fracpp.step_response(G, T)),
+        ("step_response(FotfSum), 201 points", lambda: fracpp.step_response(Gsum, T)),
+        ("step_response(2x2 TfMatrix), 201 points", lambda: fracpp.step_response(P, T)),
+        ("step_response(Fotf 1/(s+1)), 201 points", lambda: fracpp.step_response(fracpp.tf("1/(s+1)"), T)),
+        ("forced_response(Fotf, sine), 1001 points", lambda: fracpp.forced_response(G, T1, u)),
+        ("forced_response(2x2, sines), 1001 points", lambda: fracpp.forced_response(P, T1, np.vstack([u, u]))),
+        ("step_response(Fotf, method='solver'), 1001 points",
+         lambda: fracpp.step_response(fracpp.tf("1/(16.7*s^0.5 + 1)"), T1, method="solver")),
+    ]
+    print("\nPython-visible time (best of 20, process CPU time)")
+    for name, fn in cases:
+        _, sec = cpu_timed(fn)
+        print(f"{name:52s} {1e3 * sec:8.3f} ms")
+    try:
+        import control
+    except ImportError:
+        return
+    # The integer-order 2 x 2 matrix as python-control state space (one first-order lag K/(T s + 1)
+    # per element; MIMO tf -> ss conversion needs slycot).
+    K = np.array([[12.8, -18.9], [6.6, -19.4]])
+    Tc = np.array([[16.7, 21.0], [10.9, 14.4]])
+    A, B, C = np.diag(-1 / Tc.ravel()), np.zeros((4, 2)), np.zeros((2, 4))
+    for k in range(4):
+        i, j = divmod(k, 2)
+        B[k, j], C[i, k] = 1.0, K[i, j] / Tc[i, j]
+    Pc = control.ss(A, B, C, np.zeros((2, 2)))
+    Pf = fracpp.tf_matrix([["12.8/(16.7*s+1)", "-18.9/(21*s+1)"], ["6.6/(10.9*s+1)", "-19.4/(14.4*s+1)"]])
+    (_, yc), sec_c = cpu_timed(lambda: control.step_response(Pc, T))
+    rf, sec_f = cpu_timed(lambda: fracpp.step_response(Pf, T))
+    err = float(np.max(np.abs(np.asarray(yc) - rf.outputs)))
+    print(f"{'2x2 integer-order step, python-control':52s} {1e3 * sec_c:8.3f} ms")
+    print(f"{'2x2 integer-order step, fracpp':52s} {1e3 * sec_f:8.3f} ms   max |diff| {err:.1e}")
+
+
 def main():
+    if "--timing-only" in sys.argv:
+        python_visible_timing()
+        return
     T = np.round(np.arange(0.0, 10.0 + 1e-9, 0.05), 10)
     tp = T[1:]                                    # t = 0 excluded (singular for problems 2, 3)
     print("fracpp inverse Laplace on the table 2.4 problems, Ts = 0.05 over (0, 10] (200 points)")
@@ -126,8 +185,8 @@ def main():
     except ImportError:
         print("python-control not installed: skipping its row")
         return
-    sys = control.tf([1], [1, 1])
-    (t_c, y_c), sec = timed(lambda: control.step_response(sys, T))
+    plant = control.tf([1], [1, 1])
+    (t_c, y_c), sec = timed(lambda: control.step_response(plant, T))
     print(f"\npython-control step_response(1/(s+1)), 201 points: max |err| "
           f"{np.max(np.abs(y_c - (1 - np.exp(-T)))):.2e}, {1e3 * sec:.3f} ms/response")
     r, sec = timed(lambda: fracpp.step_response(PROBLEMS[0][1], T))
@@ -137,6 +196,7 @@ def main():
     pub = np.array([0.423976252450147, 1.26928390160689, 0.585082992742685, 0.820332518587934])
     y = fracpp.step_response(g22, [1, 2, 5, 10]).outputs
     print(f"1/(0.8s^2.2+0.5s^0.9+1) step at t = 1, 2, 5, 10: max |y - published| = {np.max(np.abs(y - pub)):.2e}")
+    python_visible_timing()
 
 
 if __name__ == "__main__":

@@ -155,6 +155,14 @@ void bind_timeresp(py::module_& m) {
       py::arg("method") = "auto", py::arg("nodes") = 0, py::arg("tol") = 1e-8,
       "Forced response of a matrix of row-major elements to u (ninputs x ntimes).");
   m.def(
+      "ss_step_response",
+      [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C, const Eigen::MatrixXd& D,
+         double alpha, const Eigen::Ref<const Eigen::VectorXd>& t) {
+        return step_response(LinearFodeModel(A, B, C, D, alpha), t);
+      },
+      py::arg("A"), py::arg("B"), py::arg("C"), py::arg("D"), py::arg("alpha"), py::arg("t"), release,
+      "Exact unit-step responses (one per input) of D^alpha x = A x + B u, y = C x + D u from rest.");
+  m.def(
       "commensurate_realization",
       [](const std::vector<Fotf>& elements, int noutputs, int ninputs, int max_denominator, double tolerance) {
         return commensurate_realization(elements, noutputs, ninputs, max_denominator, tolerance);

@@ -247,14 +247,19 @@ class FoStateSpace:
         inputs = range(self.ninputs) if input is None else [int(input)]
         if any(j < 0 or j >= self.ninputs for j in inputs):
             raise ValueError(f"input must be in [0, {self.ninputs}), got {input}")
+        if method == "exact":
+            cols = list(inputs)
+            r = _core.ss_step_response(self.A, self.B[:, cols], self.C, self.D[:, cols], self.alpha, t)
+            y = r.outputs.reshape(self.noutputs, len(cols), t.size)
+            x = r.states.reshape(len(cols), self.nstates, t.size).transpose(1, 0, 2)
+            if (self.issiso() if squeeze is None else squeeze):
+                y = np.squeeze(y)
+            return TimeResponse(t, y, None, r.success, r.message, method=method, title="step response", states=x)
         ys, xs, ok, msg = [], [], True, ""
         for j in inputs:
             u = np.zeros((self.ninputs, t.size))
             u[j] = 1.0
-            if method == "exact":
-                r = linear_fode_exact(self, t, u)
-            else:
-                r = solve_linear_fode(self, t, u, None, method)
+            r = solve_linear_fode(self, t, u, None, method)
             ys.append(r.y)
             xs.append(r.x)
             ok, msg = ok and r.success, msg or r.message

@@ -267,6 +267,15 @@ TimeResponse element_responses(const std::vector<Siso>& elements, int noutputs, 
   return r;
 }
 
+void check_finite_times(const Eigen::Ref<const Eigen::VectorXd>& t) {
+  if (t.size() == 0) throw std::invalid_argument("timepts must not be empty");
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t(i))) {
+      throw std::invalid_argument("timepts must be finite, element " + std::to_string(i) + " is not");
+    }
+  }
+}
+
 }  // namespace
 
 ResponseMethod parse_response_method(const std::string& name) {
@@ -298,12 +307,7 @@ Eigen::VectorXd default_times(double final_time) {
 }
 
 void validate_times(const Eigen::Ref<const Eigen::VectorXd>& t) {
-  if (t.size() == 0) throw std::invalid_argument("timepts must not be empty");
-  for (Eigen::Index i = 0; i < t.size(); ++i) {
-    if (!std::isfinite(t(i))) {
-      throw std::invalid_argument("timepts must be finite, element " + std::to_string(i) + " is not");
-    }
-  }
+  check_finite_times(t);
   for (Eigen::Index i = 0; i < t.size(); ++i) {
     if (t(i) < 0.0) {
       throw std::invalid_argument("timepts must be >= 0, element " + std::to_string(i) + " is " +
@@ -383,7 +387,7 @@ TimeResponse forced_response(const std::vector<Siso>& elements, int noutputs, in
 }
 
 TimeResponse step_response(const LinearFodeModel& sys, const Eigen::Ref<const Eigen::VectorXd>& t_in) {
-  validate_times(t_in);
+  check_finite_times(t_in);
   const Eigen::VectorXd t = t_in;
   const auto ni = static_cast<int>(sys.n_inputs());
   const auto no = static_cast<int>(sys.n_outputs());

@@ -110,7 +110,8 @@ TimeResponse forced_response(const std::vector<Siso>& elements, int noutputs, in
 
 /// Unit-step response of a commensurate pseudo state space from rest, one step per input, exact
 /// through the matrix Mittag-Leffler function (linear_fode_exact, solvers/linear.hpp; Garrappa &
-/// Popolizio 2018). t increasing and >= 0; method "exact"; states filled.
+/// Popolizio 2018), the steps applied at t(0) (time measured from it). t finite and increasing
+/// (linear_fode_exact throws otherwise); method "exact"; states filled.
 TimeResponse step_response(const LinearFodeModel& sys, const Eigen::Ref<const Eigen::VectorXd>& t);
 
 }  // namespace fracpp

@@ -130,6 +130,13 @@ def python_visible_timing():
     for name, fn in cases:
         _, sec = cpu_timed(fn)
         print(f"{name:52s} {1e3 * sec:8.3f} ms")
+    core = fracpp._core
+    if hasattr(core, "step_response"):
+        T2 = np.array([1.0, 2.0])
+        _, sec_py = cpu_timed(lambda: fracpp.step_response(G, T2), repeat=200)
+        _, sec_c = cpu_timed(lambda: core.step_response(G._c, T2), repeat=200)
+        print(f"{'Python layer over _core.step_response, 2 points':52s} {1e6 * (sec_py - sec_c):8.1f} us "
+              f"({1e6 * sec_c:.1f} us in the C++ call)")
     try:
         import control
     except ImportError:

@@ -38,6 +38,7 @@
 
 namespace fracpp {
 
+/// How a response is computed (see the file comment); automatic is nilt.
 enum class ResponseMethod { automatic, nilt, dehoog, solver, rational };
 
 /// "auto", "nilt", "dehoog", "solver", "rational"; throws std::invalid_argument naming the
@@ -53,9 +54,11 @@ struct ResponseOptions {
   double tol = 1e-8;  ///< success when each inversion's error estimate is <= tol * max(1, max |y|)
 };
 
+/// Which response a TimeResponse holds (it decides the layout of outputs).
 enum class ResponseKind { step, impulse, forced };
 
-/// One result type for every response.
+/// One result type for every response (python-control's TimeResponseData without the inputs,
+/// which the caller has).
 struct TimeResponse {
   ResponseKind kind = ResponseKind::step;
   int noutputs = 1;

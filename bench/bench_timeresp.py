@@ -116,7 +116,10 @@ def python_visible_timing():
                           ["6.6*exp(-7*s)/(10.9*s^1.1+1)", "-19.4*exp(-3*s)/(14.4*s+1)"]])
     T1 = np.linspace(0.0, 50.0, 1001)
     u = np.sin(0.3 * T1)
+    T2 = np.array([1.0, 2.0])
     cases = [
+        ("step_response(Fotf FO + delay), 2 points (per-call cost)", lambda: fracpp.step_response(G, T2)),
+        ("step_response(2x2 TfMatrix), 2 points (per-call cost)", lambda: fracpp.step_response(P, T2)),
         ("step_response(Fotf FO + delay), 201 points", lambda: fracpp.step_response(G, T)),
         ("step_response(FotfSum), 201 points", lambda: fracpp.step_response(Gsum, T)),
         ("step_response(2x2 TfMatrix), 201 points", lambda: fracpp.step_response(P, T)),
@@ -128,14 +131,13 @@ def python_visible_timing():
     ]
     print("\nPython-visible time (best of 20, process CPU time)")
     for name, fn in cases:
-        _, sec = cpu_timed(fn)
-        print(f"{name:52s} {1e3 * sec:8.3f} ms")
+        _, sec = cpu_timed(fn, repeat=200 if "2 points" in name else 20)
+        print(f"{name:58s} {1e3 * sec:8.3f} ms")
     core = fracpp._core
     if hasattr(core, "step_response"):
-        T2 = np.array([1.0, 2.0])
         _, sec_py = cpu_timed(lambda: fracpp.step_response(G, T2), repeat=200)
         _, sec_c = cpu_timed(lambda: core.step_response(G._c, T2), repeat=200)
-        print(f"{'Python layer over _core.step_response, 2 points':52s} {1e6 * (sec_py - sec_c):8.1f} us "
+        print(f"{'Python layer over _core.step_response, 2 points':58s} {1e6 * (sec_py - sec_c):8.1f} us "
               f"({1e6 * sec_c:.1f} us in the C++ call)")
     try:
         import control
@@ -154,8 +156,8 @@ def python_visible_timing():
     (_, yc), sec_c = cpu_timed(lambda: control.step_response(Pc, T))
     rf, sec_f = cpu_timed(lambda: fracpp.step_response(Pf, T))
     err = float(np.max(np.abs(np.asarray(yc) - rf.outputs)))
-    print(f"{'2x2 integer-order step, python-control':52s} {1e3 * sec_c:8.3f} ms")
-    print(f"{'2x2 integer-order step, fracpp':52s} {1e3 * sec_f:8.3f} ms   max |diff| {err:.1e}")
+    print(f"{'2x2 integer-order step, 201 points, python-control':58s} {1e3 * sec_c:8.3f} ms")
+    print(f"{'2x2 integer-order step, 201 points, fracpp':58s} {1e3 * sec_f:8.3f} ms   max |diff| {err:.1e}")
 
 
 def main():

@@ -102,3 +102,40 @@ def test_from_tf_reduces_the_base_order_by_the_smallest_divisor():
     assert S.alpha == pytest.approx(5 / 3, abs=1e-14) and S.nstates == 3
     s = np.array([0.3 + 0.1j, 1.2 - 2.0j, -0.7 + 1.5j])
     np.testing.assert_allclose(S(s)[0, 0], 1 / (s ** 5 + 1), rtol=1e-11)
+
+
+class Lag:
+    """K exp(-L s) / (T s + 1) that only evaluates (no num_terms): the callback path."""
+
+    def __init__(self, K, T, L=0.0):
+        self.K, self.T, self.delay = K, T, L
+
+    def __call__(self, s):
+        s = np.asarray(s, dtype=complex)
+        return self.K / (self.T * s + 1) * np.exp(-self.delay * s)
+
+    def without_delay(self):
+        return Lag(self.K, self.T)
+
+
+class Row:
+    """A 1 x 2 MIMO object meeting the contract (noutputs, ninputs, sys[i, j])."""
+    noutputs, ninputs = 1, 2
+
+    def __init__(self, a, b):
+        self.elements = (a, b)
+
+    def __getitem__(self, ij):
+        return self.elements[ij[1]]
+
+
+def test_matrix_mixing_fracpp_and_callback_elements():
+    t = np.linspace(0.0, 8.0, 81)
+    sys = Row(fracpp.tf("2*exp(-1.5*s)/(3*s + 1)"), Lag(-1.0, 1.0, 0.5))
+    r = fracpp.step_response(sys, t)
+    assert r.outputs.shape == (1, 2, t.size)
+    np.testing.assert_allclose(r.outputs[0, 0], lag_step(2, 3, 1.5, t), atol=1e-10)
+    np.testing.assert_allclose(r.outputs[0, 1], lag_step(-1, 1, 0.5, t), atol=1e-8)
+    f = fracpp.forced_response(sys, t, np.vstack([t, 0.5 * t]))
+    assert f.outputs.shape == (1, t.size)
+    np.testing.assert_allclose(f.outputs[0], lag_ramp(2, 3, 1.5, t) + 0.5 * lag_ramp(-1, 1, 0.5, t), atol=1e-7)

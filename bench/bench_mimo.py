@@ -2,8 +2,8 @@
 
 Run: .venv/bin/python bench/bench_mimo.py [--figures DIR]
 
-Prints the time to evaluate a 2x2 matrix at 1000 points (fracpp and python-control, integer
-order), the frequency-dependent RGA of the original and half-order Wood-Berry processes
+Prints the time to evaluate a 2x2 matrix at 1000 points and its RGA at 1000 frequencies (fracpp
+and python-control, integer order), the time to design each decoupler of example 2, the frequency-dependent RGA of the original and half-order Wood-Berry processes
 (dissertation figure 5.23) and the largest off-diagonal |(P D)(jw)| of each decoupler of examples 1
 and 2 (section 5.4.1). With --figures, writes rga_wood_berry.png, decoupled_frequency.png and,
 when ``fracpp.step_response`` is available, decoupled_step.png and decoupled_step_example2.png
@@ -41,6 +41,17 @@ def main():
         print("python-control not installed")
 
     wb, wb_half = fracpp.tf_matrix(WB), fracpp.tf_matrix(EX2)
+    print(f"fracpp RGA(jw), 2x2, 1000 frequencies: {timeit(lambda: fracpp.rga(P, omega=w)) * 1e3:.3f} ms")
+    try:
+        def rga_control():
+            G = np.moveaxis(Pc(1j * w), -1, 0)
+            return G * np.swapaxes(np.linalg.inv(G), -1, -2)
+        print(f"python-control + numpy RGA(jw), same: {timeit(rga_control) * 1e3:.3f} ms")
+    except NameError:
+        pass
+    ex2 = fracpp.tf_matrix(EX2)
+    for method in ("ideal", "simplified", "inverted"):
+        print(f"fracpp decoupler(example 2, {method!r}): {timeit(lambda: fracpp.decoupler(ex2, method)) * 1e3:.3f} ms")
     lam, lam_half = fracpp.rga(wb, omega=w), fracpp.rga(wb_half, omega=w)
     print(f"static RGA lambda_11 Wood-Berry: {fracpp.rga(wb)[0, 0]:.4f} (published 2.0094)")
     for k in (0, 400, 600, 800, 999):

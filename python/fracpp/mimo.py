@@ -10,26 +10,23 @@ with :func:`tf_matrix`:
 2.0094
 >>> result = fracpp.decoupler(P, method="simplified")   # eq. 4.14 with the delays of eq. 4.20
 
-The elements stay Fotf objects (each evaluated in C++ over whole arrays of s); the matrix layer
-is bookkeeping (indexing, names, products of elements) and lives in Python. A sum of differently
-delayed products is kept exactly as a :class:`~fracpp.FotfSum`.
+The matrix, its evaluation, the RGA and the decoupler designs are C++ (``fracpp::mimo``); this
+module wraps them. A sum of differently delayed products is kept exactly as a
+:class:`~fracpp.FotfSum`.
 """
 from __future__ import annotations
 
-import itertools
 import numbers
-from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
+from . import _core
 from .approx import FrequencyResponse, SosFilter, Zpk, oustaloup
 from .lti import Fotf, FotfSum, tf
 
 __all__ = ["TfMatrix", "tf_matrix", "rga", "rga_pairing", "RgaPairing", "decoupler", "Decoupler",
            "simplified_decoupler", "realize_filter", "RealizedFilter"]
-
-_DELAY_TOL = 1e-12
 
 
 def _element(x, where):
@@ -44,26 +41,17 @@ def _element(x, where):
     raise ValueError(f"element {where} must be a Fotf, FotfSum, string or real number, got {x!r}")
 
 
-def _is_zero(g):
-    if isinstance(g, Fotf):
-        coeffs, _ = g.num_terms()
-        return bool(np.all(coeffs == 0.0))
-    return False
+def _wrap_element(c):
+    return Fotf._wrap(c) if isinstance(c, _core.Fotf) else FotfSum._wrap(c)
 
 
-def _add(a, b):
-    """a + b that keeps exact zeros from introducing a spurious delayed sum."""
-    if _is_zero(a):
-        return b
-    if _is_zero(b):
-        return a
-    return a + b
-
-
-def _mul(a, b):
-    if _is_zero(a) or _is_zero(b):
-        return tf(0.0)
-    return a * b
+def _names(names, n, what):
+    if names is None:
+        return []
+    names = [str(x) for x in names]
+    if not names:
+        raise ValueError(f"{what} must have {n} names, got 0")
+    return names
 
 
 class TfMatrix:
@@ -80,16 +68,17 @@ class TfMatrix:
     Notes
     -----
     Satisfies the MIMO contract of :func:`fracpp.step_response`: ``noutputs``, ``ninputs`` and
-    ``sys[i, j]`` returning SISO elements.
+    ``sys[i, j]`` returning SISO elements. Evaluation runs in C++ over the whole array of points.
     """
 
     __array_priority__ = 200
 
     def __init__(self, elements, inputs=None, outputs=None):
         if isinstance(elements, TfMatrix):
-            rows = [list(r) for r in elements._rows]
-            inputs = elements.input_names if inputs is None else inputs
-            outputs = elements.output_names if outputs is None else outputs
+            c = elements._c
+            rows = c.rows
+            inputs = c.input_names if inputs is None else inputs
+            outputs = c.output_names if outputs is None else outputs
         else:
             if isinstance(elements, (Fotf, FotfSum, numbers.Real, str)):
                 elements = [[elements]]
@@ -97,46 +86,49 @@ class TfMatrix:
                 rows = [list(r) for r in elements]
             except TypeError:
                 raise ValueError("elements must be a nested list (rows of outputs, columns of inputs)") from None
-            if not rows or not rows[0]:
-                raise ValueError("elements must have at least one row and one column")
-            ncols = len(rows[0])
-            for i, r in enumerate(rows):
-                if len(r) != ncols:
-                    raise ValueError(f"dimension mismatch: row 0 has {ncols} elements, row {i} has {len(r)}")
-            rows = [[_element(x, (i, j)) for j, x in enumerate(r)] for i, r in enumerate(rows)]
-        self._rows = rows
-        self.input_names = self._names(inputs, self.ninputs, "inputs", "u")
-        self.output_names = self._names(outputs, self.noutputs, "outputs", "y")
+            if rows and rows[0]:
+                ncols = len(rows[0])
+                for i, r in enumerate(rows):
+                    if len(r) != ncols:
+                        raise ValueError(f"dimension mismatch: row 0 has {ncols} elements, row {i} has {len(r)}")
+            rows = [[_element(x, (i, j))._c for j, x in enumerate(r)] for i, r in enumerate(rows)]
+        ncols = len(rows[0]) if rows else 0
+        self._set(_core.TfMatrix(rows, _names(inputs, ncols, "inputs"), _names(outputs, len(rows), "outputs")))
 
-    @staticmethod
-    def _names(names, n, what, prefix):
-        if names is None:
-            return [f"{prefix}[{k}]" for k in range(n)]
-        names = [str(x) for x in names]
-        if len(names) != n:
-            raise ValueError(f"{what} must have {n} names, got {len(names)}")
-        if len(set(names)) != n:
-            raise ValueError(f"{what} names must be unique, got {names}")
-        return names
+    def _set(self, c):
+        self._c = c
+        self._shape = (c.noutputs, c.ninputs)
+
+    @classmethod
+    def _wrap(cls, c):
+        obj = cls.__new__(cls)
+        obj._set(c)
+        return obj
 
     @property
     def noutputs(self):
-        return len(self._rows)
+        return self._shape[0]
 
     @property
     def ninputs(self):
-        return len(self._rows[0])
+        return self._shape[1]
 
     @property
     def shape(self):
-        return (self.noutputs, self.ninputs)
+        return self._shape
+
+    @property
+    def input_names(self):
+        return list(self._c.input_names)
+
+    @property
+    def output_names(self):
+        return list(self._c.output_names)
 
     # --- indexing --------------------------------------------------------------------------------
-    def _one(self, k, names, n, what):
+    def _one(self, k, n, what):
         if isinstance(k, str):
-            if k not in names:
-                raise ValueError(f"unknown {what} name {k!r}; known: {names}")
-            return [names.index(k)], True
+            return [self._c.input_index(k) if what == "input" else self._c.output_index(k)], True
         if isinstance(k, slice):
             return list(range(n))[k], False
         if isinstance(k, (numbers.Integral, np.integer)) and not isinstance(k, bool):
@@ -145,7 +137,7 @@ class TfMatrix:
                 raise IndexError(f"{what} index {kk} out of range for {n} {what}s")
             return [kk % n], True
         try:
-            ks = [self._one(x, names, n, what)[0][0] for x in k]
+            ks = [self._one(x, n, what)[0][0] for x in k]
         except TypeError:
             raise ValueError(f"{what} index must be an int, name, slice or list, got {k!r}") from None
         return ks, False
@@ -153,13 +145,11 @@ class TfMatrix:
     def __getitem__(self, key):
         if not isinstance(key, tuple) or len(key) != 2:
             raise ValueError("index a TfMatrix with two indices: P[output, input]")
-        rows, rs = self._one(key[0], self.output_names, self.noutputs, "output")
-        cols, cs = self._one(key[1], self.input_names, self.ninputs, "input")
+        rows, rs = self._one(key[0], self.noutputs, "output")
+        cols, cs = self._one(key[1], self.ninputs, "input")
         if rs and cs:
-            return self._rows[rows[0]][cols[0]]
-        return TfMatrix([[self._rows[i][j] for j in cols] for i in rows],
-                        inputs=[self.input_names[j] for j in cols],
-                        outputs=[self.output_names[i] for i in rows])
+            return _wrap_element(self._c.element(rows[0], cols[0]))
+        return TfMatrix._wrap(self._c.select(rows, cols))
 
     def __iter__(self):
         raise TypeError("TfMatrix is not iterable; index it as P[i, j]")
@@ -168,27 +158,12 @@ class TfMatrix:
     def __call__(self, s):
         """P(s): complex array ``(noutputs, ninputs)``, or ``(..., noutputs, ninputs)`` for arrays."""
         a = np.asarray(s, dtype=complex)
-        out = np.empty(a.shape + self.shape, dtype=complex)
-        for i, r in enumerate(self._rows):
-            for j, g in enumerate(r):
-                out[..., i, j] = 0.0 if _is_zero(g) else g(a)
-        return out
+        return self._c.evaluate(a.reshape(-1)).reshape(a.shape + self._shape)
 
     def frequency_response(self, omega):
         """Magnitude and unwrapped phase (rad), each ``(noutputs, ninputs, len(omega))``."""
         w = np.asarray(omega, dtype=float).reshape(-1)
-        if w.size == 0 or np.any(~np.isfinite(w)) or np.any(w < 0):
-            raise ValueError("omega must be a non-empty array of finite frequencies >= 0")
-        mag = np.empty(self.shape + (w.size,))
-        phase = np.empty_like(mag)
-        for i, r in enumerate(self._rows):
-            for j, g in enumerate(r):
-                if _is_zero(g):
-                    mag[i, j] = 0.0
-                    phase[i, j] = 0.0
-                else:
-                    m, p, _ = g.frequency_response(w)
-                    mag[i, j], phase[i, j] = m, p
+        mag, phase = self._c.frequency_response(w)
         return FrequencyResponse(mag, phase, w)
 
     def step_response(self, timepts, **kwargs):
@@ -200,35 +175,20 @@ class TfMatrix:
 
     def dcgain(self):
         """Matrix of DC gains ``lim_{s->0+} P_ij(s)`` (delays do not change them)."""
-        out = np.empty(self.shape)
-        for i, r in enumerate(self._rows):
-            for j, g in enumerate(r):
-                if isinstance(g, Fotf):
-                    out[i, j] = g.dcgain()
-                else:
-                    out[i, j] = sum(t.dcgain() for t in g.terms)
-        return out
+        return np.array(self._c.dc_gain())
 
     # --- algebra ---------------------------------------------------------------------------------
-    def _binary(self, other, op, name):
-        if isinstance(other, TfMatrix):
-            if other.shape != self.shape:
-                raise ValueError(f"dimension mismatch in {name}: {self.shape} and {other.shape}")
-            return TfMatrix([[op(a, b) for a, b in zip(ra, rb)] for ra, rb in zip(self._rows, other._rows)],
-                            inputs=self.input_names, outputs=self.output_names)
-        if isinstance(other, (Fotf, FotfSum, numbers.Real)):
-            return TfMatrix([[op(a, _element(other, "other")) for a in r] for r in self._rows],
-                            inputs=self.input_names, outputs=self.output_names)
-        return NotImplemented
-
     def __add__(self, other):
-        return self._binary(other, _add, "sum")
+        if isinstance(other, TfMatrix):
+            return TfMatrix._wrap(self._c + other._c)
+        if isinstance(other, (Fotf, FotfSum, numbers.Real)):
+            return TfMatrix._wrap(self._c.add(_element(other, "other")._c))
+        return NotImplemented
 
     __radd__ = __add__
 
     def __neg__(self):
-        return TfMatrix([[-g for g in r] for r in self._rows], inputs=self.input_names,
-                        outputs=self.output_names)
+        return TfMatrix._wrap(-self._c)
 
     def __sub__(self, other):
         return self + (-other)
@@ -240,40 +200,23 @@ class TfMatrix:
         """Matrix product (series connection: ``P @ D`` is D first, then P)."""
         if not isinstance(other, TfMatrix):
             return NotImplemented
-        if self.ninputs != other.noutputs:
-            raise ValueError(f"dimension mismatch in product: {self.shape} @ {other.shape} "
-                             f"(ninputs {self.ninputs} != noutputs {other.noutputs})")
-        rows = []
-        for i in range(self.noutputs):
-            row = []
-            for j in range(other.ninputs):
-                acc = tf(0.0)
-                for k in range(self.ninputs):
-                    acc = _add(acc, _mul(self._rows[i][k], other._rows[k][j]))
-                row.append(acc)
-            rows.append(row)
-        return TfMatrix(rows, inputs=other.input_names, outputs=self.output_names)
+        return TfMatrix._wrap(self._c * other._c)
 
     def __mul__(self, other):
         """Matrix product with a TfMatrix (as python-control); elementwise scaling by a SISO/number."""
         if isinstance(other, TfMatrix):
             return self @ other
-        return self._binary(other, _mul, "product")
+        if isinstance(other, (Fotf, FotfSum, numbers.Real)):
+            return TfMatrix._wrap(self._c.scale(_element(other, "other")._c))
+        return NotImplemented
 
     def __rmul__(self, other):
         if isinstance(other, (Fotf, FotfSum, numbers.Real)):
-            g = _element(other, "other")
-            return TfMatrix([[_mul(g, a) for a in r] for r in self._rows], inputs=self.input_names,
-                            outputs=self.output_names)
+            return TfMatrix._wrap(self._c.scale(_element(other, "other")._c))
         return NotImplemented
 
     def __repr__(self):
-        lines = [f"<TfMatrix {self.noutputs}x{self.ninputs} inputs={self.input_names} "
-                 f"outputs={self.output_names}"]
-        for i, r in enumerate(self._rows):
-            for j, g in enumerate(r):
-                lines.append(f"  [{i}, {j}] {g}")
-        return "\n".join(lines) + ">"
+        return f"<{self._c.to_string()}>"
 
 
 def tf_matrix(elements, inputs=None, outputs=None):
@@ -287,29 +230,12 @@ def tf_matrix(elements, inputs=None, outputs=None):
     return TfMatrix(elements, inputs=inputs, outputs=outputs)
 
 
-def _as_matrix(sys, name="sys"):
+def _as_matrix(sys):
     if isinstance(sys, TfMatrix):
         return sys
     if isinstance(sys, (Fotf, FotfSum)):
         return TfMatrix([[sys]])
     return TfMatrix(sys)
-
-
-def _square(P, what):
-    if P.noutputs != P.ninputs:
-        raise ValueError(f"{what} needs a square process, got {P.noutputs} outputs x {P.ninputs} inputs")
-
-
-def _rga_of(G):
-    """Eq. 4.23: G .* (G^-1)^T for one (n, n) matrix; for an (n, m) one of full rank the
-    non-square RGA G .* (G^+)^T with the pseudo-inverse (Chang and Yu, AIChE J. 36(4), 1990)."""
-    cond = np.linalg.cond(G)
-    if not np.isfinite(cond) or cond > 1e14:
-        what = "singular" if G.shape[0] == G.shape[1] else "rank-deficient"
-        raise ValueError(f"gain matrix is {what} (condition number {cond:.3g}); the RGA does not exist")
-    if G.shape[0] == G.shape[1]:
-        return G * np.linalg.inv(G).T
-    return G * np.linalg.pinv(G).T
 
 
 def rga(sys, omega=None):
@@ -334,43 +260,14 @@ def rga(sys, omega=None):
         K = np.asarray(sys, dtype=float)
         if K.ndim != 2 or 0 in K.shape:
             raise ValueError(f"RGA needs a 2-D gain matrix, got shape {K.shape}")
-        return _rga_of(K)
+        return _core.rga_gains(K)
     P = _as_matrix(sys)
     if omega is None:
-        K = P.dcgain()
-        if not np.all(np.isfinite(K)):
-            raise ValueError("RGA: a DC gain is infinite (integrating element); use omega= for the "
-                             "frequency-dependent RGA")
-        try:
-            return _rga_of(K)
-        except ValueError as e:
-            raise ValueError(f"static RGA: DC {e}") from None
-    w = np.asarray(omega, dtype=float).reshape(-1)
-    if w.size == 0 or np.any(~np.isfinite(w)) or np.any(w < 0):
-        raise ValueError("omega must be a non-empty array of finite frequencies >= 0")
-    G = P(1j * w)  # (nomega, n, n)
-    out = np.empty(G.shape, dtype=complex)
-    for k in range(w.size):
-        try:
-            out[k] = _rga_of(G[k])
-        except ValueError as e:
-            raise ValueError(f"RGA at omega={w[k]:g}: {e}") from None
-    return np.moveaxis(out, 0, -1)
+        return _core.rga_static(P._c)
+    return _core.rga_frequency(P._c, np.asarray(omega, dtype=float).reshape(-1))
 
 
-class RgaPairing(NamedTuple):
-    """``pairs[k] = (output, input)``; ``lambdas`` their RGA elements; ``score`` = sum |lambda - 1|."""
-
-    pairs: list
-    lambdas: np.ndarray
-    score: float
-    all_positive: bool
-    message: str
-
-
-def _rga_at(sys, omega):
-    L = rga(sys, None if omega is None else [float(omega)])
-    return np.real(L[..., 0]) if omega is not None else L
+RgaPairing = _core.RgaPairing
 
 
 def rga_pairing(sys_or_rga, omega=None):
@@ -383,67 +280,27 @@ def rga_pairing(sys_or_rga, omega=None):
     inputs) with the largest row (column) sums of its non-square RGA (Chang and Yu 1990), then
     pairs on the square subsystem's own RGA; ``pairs`` index the full process and the message
     names the selection.
+
+    Returns
+    -------
+    RgaPairing
+        ``pairs[k] = (output, input)``, ``lambdas``, ``score`` = sum |lambda - 1|,
+        ``all_positive``, ``message``.
     """
     if isinstance(sys_or_rga, (TfMatrix, Fotf, FotfSum)):
         P = _as_matrix(sys_or_rga)
-        if P.noutputs != P.ninputs:
-            return _pairing_non_square(P, omega)
-        L = _rga_at(P, omega)
-    else:
-        L = np.real(np.asarray(sys_or_rga))
-    n = L.shape[0]
-    if L.ndim != 2 or L.shape[1] != n:
+        return _core.rga_pairing_system(P._c, None if omega is None else float(omega))
+    L = np.real(np.asarray(sys_or_rga))
+    if L.ndim != 2 or L.shape[0] != L.shape[1]:
         raise ValueError(f"pairing needs a square RGA, got shape {L.shape}; for a non-square "
                          "process pass the system itself (outputs or inputs are selected first)")
-    if n > 8:
-        raise ValueError(f"pairing search is exhaustive over permutations; n={n} > 8 is too large")
-    best = None
-    for perm in itertools.permutations(range(n)):
-        lam = np.array([L[i, perm[i]] for i in range(n)])
-        key = (not bool(np.all(lam > 0)), float(np.sum(np.abs(lam - 1.0))))
-        if best is None or key < best[0]:
-            best = (key, perm, lam)
-    (neg, score), perm, lam = best
-    pairs = [(i, perm[i]) for i in range(n)]
-    msg = "paired RGA elements all positive" if not neg else \
-        "no pairing with all RGA elements positive exists; best by sum |lambda - 1|"
-    return RgaPairing(pairs, lam, score, not neg, msg)
+    return _core.rga_pairing(np.ascontiguousarray(L, dtype=float))
 
 
-def _pairing_non_square(P, omega):
-    L = _rga_at(P, omega)
-    n, m = L.shape
-    tall = n > m
-    sums = L.sum(axis=1) if tall else L.sum(axis=0)
-    keep = sorted(int(k) for k in np.argsort(-sums, kind="stable")[:min(n, m)])
-    sub = TfMatrix([[P[i, j] for j in (range(m) if tall else keep)] for i in (keep if tall else range(n))])
-    inner = rga_pairing(sub, omega)
-    pairs = [(keep[i], j) if tall else (i, keep[j]) for i, j in inner.pairs]
-    what = "outputs" if tall else "inputs"
-    sel = ", ".join(f"{k} ({sums[k]:.3g})" for k in keep)
-    return inner._replace(pairs=pairs, message=f"{what} {sel} kept by the non-square RGA's "
-                          f"{'row' if tall else 'column'} sums; {inner.message}")
+def _matrix_or_none(c):
+    return None if c is None else TfMatrix._wrap(c)
 
 
-def _v(L):
-    """Eq. 4.21 (corrected remark): v(L) = L for L > 0, else 0."""
-    return L if L > _DELAY_TOL else 0.0
-
-
-def _delay_factor(L):
-    return tf(1.0).with_delay(_v(L)) if _v(L) > 0 else tf(1.0)
-
-
-def _check_fotf(P):
-    for i in range(P.noutputs):
-        for j in range(P.ninputs):
-            if not isinstance(P[i, j], Fotf):
-                raise ValueError(f"decoupling needs Fotf elements; element [{i}, {j}] is {type(P[i, j]).__name__}")
-            if _is_zero(P[i, j]) and i == j:
-                raise ValueError(f"diagonal element [{i}, {j}] is zero; pair the loops differently")
-
-
-@dataclass
 class Decoupler:
     """A decoupler ``D`` for ``P``: ``P @ D`` is (promised to be) diagonal.
 
@@ -457,41 +314,73 @@ class Decoupler:
         Inverted decoupling (figure 4.4): ``u = direct r + feedback u``; ``feedback`` has the
         off-diagonal elements ``-P_ij / P_ii`` (with the artificial delays of eq. 4.20).
     decoupled : TfMatrix or None
-        The promised diagonal ``P @ D``.
+        The promised diagonal ``P @ D``; None when nothing is promised (a refused design).
     proper, causal : bool
         Every element proper (eq. 4.16) / no negative delay needed before eq. 4.20 was applied.
     exact : bool
-        True if ``P @ D`` equals ``decoupled`` exactly (False for inverted decoupling whose
-        feedback path needed artificial delays).
+        True if ``P @ D`` equals ``decoupled`` exactly. A non-causal inverted decoupler is
+        refused (``exact=False``, no ``D``): its feedback elements must be exactly -P12/P11 and
+        -P21/P22, so the delays of eq. 4.20 leave a large interaction (the message gives it).
     message : str
+    artificial_delays : dict
+        The delays v(L) of eqs. 4.20-4.21 by element name.
     """
 
-    method: str
-    D: TfMatrix | None
-    decoupled: TfMatrix | None
-    proper: bool
-    causal: bool
-    exact: bool
-    message: str
-    direct: TfMatrix | None = None
-    feedback: TfMatrix | None = None
-    artificial_delays: dict = field(default_factory=dict)
+    __slots__ = ("_c",)
+
+    def __init__(self, core):
+        self._c = core
+
+    @property
+    def method(self):
+        return self._c.method.name
+
+    @property
+    def D(self):
+        return _matrix_or_none(self._c.D)
+
+    @property
+    def decoupled(self):
+        return _matrix_or_none(self._c.decoupled)
+
+    @property
+    def direct(self):
+        return _matrix_or_none(self._c.direct)
+
+    @property
+    def feedback(self):
+        return _matrix_or_none(self._c.feedback)
+
+    @property
+    def proper(self):
+        return self._c.proper
+
+    @property
+    def causal(self):
+        return self._c.causal
+
+    @property
+    def exact(self):
+        return self._c.exact
+
+    @property
+    def message(self):
+        return self._c.message
+
+    @property
+    def artificial_delays(self):
+        return dict(self._c.artificial_delays)
 
     def __call__(self, s):
         """Equivalent series decoupler D(s), ``(..., n, n)`` complex."""
-        if self.method == "inverted":
-            Dd = self.direct(s)
-            Do = self.feedback(s)
-            n = Dd.shape[-1]
-            return np.linalg.solve(np.eye(n) - Do, Dd)
-        if self.D is None:
-            raise ValueError(f"no decoupler: {self.message}")
-        return self.D(s)
+        a = np.asarray(s, dtype=complex)
+        out = self._c.evaluate(a.reshape(-1))
+        n = int(round(np.sqrt(out.shape[1])))
+        return out.reshape(a.shape + (n, n))
 
-
-def _improper_msg(name, g):
-    return (f"{name} = {g} is improper (relative order {g.relative_order():.3g} < 0): it would need "
-            f"a fractional differentiator; condition eq. 4.16 fails")
+    def __repr__(self):
+        return (f"Decoupler(method={self.method!r}, proper={self.proper}, causal={self.causal}, "
+                f"exact={self.exact}, message={self.message!r})")
 
 
 def decoupler(sys, method="simplified", target=None):
@@ -506,8 +395,10 @@ def decoupler(sys, method="simplified", target=None):
         finite FO decoupler exists: ``proper=False``). ``"simplified"`` (eqs. 4.13-4.15) with the
         artificial delays of eq. 4.20: ``P @ D = diag(P11 - P12 P21/P22, P22 - P12 P21/P11)`` times
         the artificial delays. ``"inverted"`` (figure 4.4): ``u1 = r1 - P12/P11 u2``, ``u2 = r2 -
-        P21/P22 u1`` giving ``P @ D = diag(P11, P22)`` exactly when causal; with eq. 4.20 delays
-        (non-causal case) only approximately (``exact=False``).
+        P21/P22 u1`` giving ``P @ D = diag(P11, P22)`` exactly when causal; a non-causal one cannot
+        be repaired by delays in its feedback path and is refused (``exact=False``, the message
+        gives the interaction left and points to ``"simplified"``).
+        A process whose ``det P`` is identically zero is reported (all flags False).
     target : (Fotf, Fotf), optional
         Diagonal target for ``"ideal"``.
 
@@ -517,94 +408,8 @@ def decoupler(sys, method="simplified", target=None):
         With ``proper=False`` and a message naming the improper element when eq. 4.16 fails.
     """
     P = _as_matrix(sys)
-    if P.shape != (2, 2):
-        if P.noutputs != P.ninputs:
-            raise ValueError(f"decoupling needs a square process, got {P.noutputs} outputs x {P.ninputs} inputs")
-        if method != "simplified":
-            raise ValueError(f"method {method!r} is for TITO (2x2) processes; use simplified_decoupler for n x n")
-        return simplified_decoupler(P)
-    _check_fotf(P)
-    P11, P12, P21, P22 = P[0, 0], P[0, 1], P[1, 0], P[1, 1]
-    L11, L12, L21, L22 = P11.delay, P12.delay, P21.delay, P22.delay
-    names = dict(inputs=P.input_names, outputs=P.input_names)  # D: references -> P's inputs
-    gnames = dict(inputs=P.input_names, outputs=P.output_names)  # P @ D
-    if method == "ideal":
-        K = P.dcgain()
-        if np.all(np.isfinite(K)) and abs(np.linalg.det(K)) <= 1e-12 * np.max(np.abs(K)) ** 2:
-            raise ValueError(f"the DC gain matrix {K.tolist()} of P is singular: the ideal decoupler "
-                             "P^-1 diag(P11, P22) (eq. 4.11) has infinite static gain")
-        T1, T2 = (P11, P22) if target is None else (_element(target[0], "target[0]"), _element(target[1], "target[1]"))
-        det = _add(_mul(P11, P22), -_mul(P12, P21))
-        if isinstance(det, FotfSum):
-            return Decoupler("ideal", None, None, False, False, False,
-                             f"det P = P11 P22 - P12 P21 mixes delays {L11 + L22:g} and {L12 + L21:g}: a "
-                             "quasi-polynomial, so no finite FO ideal decoupler (eq. 4.11) exists; use "
-                             "method='simplified' or 'inverted' with the delays of eq. 4.20")
-        try:
-            # eq. 4.11 generalised: D = P^-1 diag(T1, T2)
-            D = TfMatrix([[_mul(P22, T1) / det, -_mul(P12, T2) / det],
-                          [-_mul(P21, T1) / det, _mul(P11, T2) / det]], **names)
-        except ValueError as e:
-            return Decoupler("ideal", None, None, False, False, False,
-                             f"ideal decoupler not causal: {e}")
-        bad = [f"D[{i},{j}]" for i in range(2) for j in range(2) if not _is_zero(D[i, j]) and not D[i, j].is_proper()]
-        proper = not bad
-        msg = "proper and causal" if proper else f"improper elements {bad}: not realizable"
-        return Decoupler("ideal", D, TfMatrix([[T1, 0.0], [0.0, T2]], **gnames), proper, True, True, msg)
-    if method not in ("simplified", "inverted"):
-        raise ValueError(f"method must be 'ideal', 'simplified' or 'inverted', got {method!r}")
-    # eq. 4.14 on the delay-free parts, then eq. 4.18-4.20 for the delays
-    d12 = -(P12.without_delay() / P11.without_delay())
-    d21 = -(P21.without_delay() / P22.without_delay())
-    causal = L12 >= L11 - _DELAY_TOL and L21 >= L22 - _DELAY_TOL
-    problems = [_improper_msg(n, g) for n, g in (("D12 = -P12/P11", d12), ("D21 = -P21/P22", d21))
-                if not _is_zero(g) and not g.is_proper()]
-    proper = not problems
-    D12 = _mul(d12, _delay_factor(L12 - L11))
-    D21 = _mul(d21, _delay_factor(L21 - L22))
-    D11 = _delay_factor(L22 - L21)
-    D22 = _delay_factor(L11 - L12)
-    art = {"D11": _v(L22 - L21), "D12": _v(L12 - L11), "D21": _v(L21 - L22), "D22": _v(L11 - L12)}
-    delay_msg = "" if causal else (" non-causal -P12/P11 or -P21/P22 (L12 < L11 or L21 < L22) made causal "
-                                   f"with the artificial delays of eq. 4.20: {art}.")
-    if method == "simplified":
-        D = TfMatrix([[D11, D12], [D21, D22]], **names)
-        # eq. 4.15 times the artificial delays: G11 = (P11 - P12 P21/P22) D11, G22 = (P22 - P12 P21/P11) D22
-        G11 = _add(_mul(P11, D11), _mul(P12, D21))
-        G22 = _add(_mul(P21, D12), _mul(P22, D22))
-        G = TfMatrix([[G11, 0.0], [0.0, G22]], **gnames)
-        msg = ("proper" if proper else "; ".join(problems)) + ("; causal" if causal else ";" + delay_msg)
-        return Decoupler("simplified", D, G, proper, causal, True, msg, artificial_delays=art)
-    # inverted (figure 4.4): the direct path carries the artificial delays so that, when the
-    # decoupler is causal, the loops see diag(P11, P22) exactly.
-    direct = TfMatrix([[1.0, 0.0], [0.0, 1.0]], **names)
-    Fb = TfMatrix([[0.0, D12], [D21, 0.0]], **names)
-    G = TfMatrix([[P11, 0.0], [0.0, P22]], **gnames)
-    Deq = None
-    if causal:
-        den = _add(tf(1.0), -_mul(D12, D21))
-        if isinstance(den, Fotf):
-            Deq = TfMatrix([[tf(1.0) / den, D12 / den], [D21 / den, tf(1.0) / den]], **names)
-    msg = ("proper" if proper else "; ".join(problems)) + (
-        "; causal: P @ D = diag(P11, P22) exactly" if causal else
-        ";" + delay_msg + " With delays in the feedback path P @ D is diag(P11, P22) only approximately.")
-    return Decoupler("inverted", Deq, G, proper, causal, causal, msg, direct=direct, feedback=Fb,
-                     artificial_delays={"D12": art["D12"], "D21": art["D21"]})
-
-
-def _det(M):
-    """Determinant of a small square list of Fotf by cofactor expansion along the first row."""
-    n = len(M)
-    if n == 1:
-        return M[0][0]
-    acc = tf(0.0)
-    for j in range(n):
-        if _is_zero(M[0][j]):
-            continue
-        minor = [row[:j] + row[j + 1:] for row in M[1:]]
-        term = _mul(M[0][j], _det(minor))
-        acc = _add(acc, term if j % 2 == 0 else -term)
-    return acc
+    t = None if target is None else (_element(target[0], "target[0]")._c, _element(target[1], "target[1]")._c)
+    return Decoupler(_core.decoupler(P._c, str(method), t))
 
 
 def simplified_decoupler(sys):
@@ -617,47 +422,11 @@ def simplified_decoupler(sys):
     Returns
     -------
     Decoupler
-        ``proper=False`` with the improper elements named when a D_ij is improper.
+        ``proper=False`` with the improper elements named when a D_ij is improper; ``exact``
+        False (with the deviation in the message) when the Fotf elements differ from the
+        numerical inverse of P(s) by more than 1e-8.
     """
-    P = _as_matrix(sys)
-    _square(P, "decoupling")
-    _check_fotf(P)
-    n = P.noutputs
-    if any(P[i, j].delay > _DELAY_TOL for i in range(n) for j in range(n)):
-        raise ValueError("simplified_decoupler handles delay-free n x n elements; for TITO processes "
-                         "with delay use decoupler(P, 'simplified') (eq. 4.20)")
-    M = [[P[i, j] for j in range(n)] for i in range(n)]
-
-    def cof(i, j):
-        minor = [r[:j] + r[j + 1:] for k, r in enumerate(M) if k != i]
-        c = _det(minor) if n > 1 else tf(1.0)
-        return c if (i + j) % 2 == 0 else -c
-
-    C = [[cof(i, j) for j in range(n)] for i in range(n)]
-    for j in range(n):
-        if _is_zero(C[j][j]):
-            raise ValueError(f"cofactor C[{j},{j}] is zero: (P^-1)_{j}{j} = 0, no simplified decoupler")
-    if abs(np.linalg.det(P.dcgain())) < 1e-12 * max(1.0, np.max(np.abs(P.dcgain()))) ** n:
-        raise ValueError("the DC gain matrix of P is singular; no decoupler by inversion")
-    rows = [[tf(1.0) if i == j else (tf(0.0) if _is_zero(C[j][i]) else C[j][i] / C[j][j])
-             for j in range(n)] for i in range(n)]
-    D = TfMatrix(rows, inputs=P.input_names, outputs=P.input_names)
-    det = _det(M)
-    G = TfMatrix([[det / C[j][j] if i == j else 0.0 for j in range(n)] for i in range(n)],
-                 inputs=P.input_names, outputs=P.output_names)
-    bad = [f"D[{i},{j}]" for i in range(n) for j in range(n) if not _is_zero(D[i, j]) and not D[i, j].is_proper()]
-    msg = "proper" if not bad else f"improper elements {bad}: not realizable (cf. eq. 4.16)"
-    # The Fotf algebra multiplies out numerators and denominators; verify the result numerically
-    # against the inverse of P(s) so that lost precision is reported, not hidden.
-    s = 1j * np.logspace(-3, 3, 13)
-    Pi = np.linalg.inv(P(s))
-    Dref = Pi / np.diagonal(Pi, axis1=1, axis2=2)[:, None, :]
-    dev = float(np.max(np.abs(D(s) - Dref)) / max(1.0, np.max(np.abs(Dref))))
-    exact = dev <= 1e-8
-    if not exact:
-        msg += (f"; the Fotf elements deviate from P(s)^-1 by {dev:.2g} (relative) at test points on "
-                "the imaginary axis: precision lost in the multiplied-out polynomials")
-    return Decoupler("simplified", D, G, not bad, True, exact, msg)
+    return Decoupler(_core.simplified_decoupler(_as_matrix(sys)._c))
 
 
 class RealizedFilter(NamedTuple):

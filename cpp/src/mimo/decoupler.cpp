@@ -163,7 +163,14 @@ PointMatrix Decoupler::evaluate(const Eigen::Ref<const Eigen::VectorXcd>& s) con
     const PointMatrix Dd = direct->evaluate(s), Do = feedback->evaluate(s);
     const Eigen::Index n = direct->noutputs();
     PointMatrix out(s.size(), n * n);
+    using Fixed = Eigen::Matrix<cd, 2, 2, Eigen::RowMajor>;
     for (Eigen::Index k = 0; k < s.size(); ++k) {
+      if (n == 2) {  // closed-form 2 x 2 inverse, no allocation per point
+        Eigen::Map<Fixed>(out.row(k).data()) =
+            (Fixed::Identity() - Eigen::Map<const Fixed>(Do.row(k).data())).inverse() *
+            Eigen::Map<const Fixed>(Dd.row(k).data());
+        continue;
+      }
       const Eigen::MatrixXcd x = loop_solve(Eigen::Map<const PointMatrix>(Dd.row(k).data(), n, n),
                                             Eigen::Map<const PointMatrix>(Do.row(k).data(), n, n));
       Eigen::Map<PointMatrix>(out.row(k).data(), n, n) = x;

@@ -14,16 +14,18 @@ namespace {
 template <class Matrix>
 Matrix rga_of(const Matrix& G) {
   using Scalar = typename Matrix::Scalar;
-  Eigen::JacobiSVD<Matrix> svd(G, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const bool square = G.rows() == G.cols();
+  // Singular vectors only for the pseudo-inverse of a non-square G.
+  Eigen::JacobiSVD<Matrix> svd(G, square ? 0 : Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd sv = svd.singularValues();
   const double cond = sv(sv.size() - 1) > 0.0 ? sv(0) / sv(sv.size() - 1) : std::numeric_limits<double>::infinity();
   if (!std::isfinite(cond) || cond > 1e14) {
-    const char* what = G.rows() == G.cols() ? "singular" : "rank-deficient";
+    const char* what = square ? "singular" : "rank-deficient";
     throw std::invalid_argument(std::string("gain matrix is ") + what + " (condition number " +
                                 detail::py_g(cond, 3) + "); the RGA does not exist");
   }
   Matrix inverse;
-  if (G.rows() == G.cols()) {
+  if (square) {
     inverse = G.partialPivLu().inverse();
   } else {
     const Eigen::VectorXd inv_sv = sv.cwiseInverse();

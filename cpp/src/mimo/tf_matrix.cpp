@@ -40,6 +40,21 @@ int find_or_add(std::vector<double>& values, double x) {
 }
 
 bool is_small_integer(double a) { return a >= 0.0 && a <= kMaxIntegerPower && a == std::floor(a); }
+
+// Complex product and Smith's quotient written out: std::complex's operators call the
+// Annex G helpers (__muldc3, __divdc3), which dominate the per-point cost.
+inline cd mul(cd a, cd b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
+inline cd div(cd a, cd b) {
+  if (std::abs(b.real()) >= std::abs(b.imag())) {
+    const double r = b.imag() / b.real(), t = 1.0 / (b.real() + b.imag() * r);
+    return {(a.real() + a.imag() * r) * t, (a.imag() - a.real() * r) * t};
+  }
+  const double r = b.real() / b.imag(), t = 1.0 / (b.real() * r + b.imag());
+  return {(a.real() * r + a.imag()) * t, (a.imag() * r - a.real()) * t};
+}
 }  // namespace
 
 std::string format_names(const std::vector<std::string>& names) {
@@ -153,7 +168,7 @@ PointMatrix TfMatrix::evaluate(const Eigen::Ref<const Eigen::VectorXcd>& s) cons
   for (Eigen::Index k = 0; k < s.size(); ++k) {
     const cd x = s(k);
     ipow[0] = 1.0;
-    for (std::size_t p = 1; p < ipow.size(); ++p) ipow[p] = ipow[p - 1] * x;
+    for (std::size_t p = 1; p < ipow.size(); ++p) ipow[p] = mul(ipow[p - 1], x);
     const bool origin = x == cd(0.0, 0.0);
     const cd logx = origin ? cd(0.0, 0.0) : std::log(x);
     for (std::size_t e = 0; e < ne; ++e) {
@@ -173,8 +188,8 @@ PointMatrix TfMatrix::evaluate(const Eigen::Ref<const Eigen::VectorXcd>& s) cons
         cd num = 0.0, den = 0.0;
         for (const auto& [e, c] : t.num) num += c * pw[static_cast<std::size_t>(e)];
         for (const auto& [e, c] : t.den) den += c * pw[static_cast<std::size_t>(e)];
-        cd v = num / den;
-        if (t.delay >= 0) v *= dl[static_cast<std::size_t>(t.delay)];
+        cd v = div(num, den);
+        if (t.delay >= 0) v = mul(v, dl[static_cast<std::size_t>(t.delay)]);
         g += v;
       }
       out(k, static_cast<Eigen::Index>(el)) = g;

@@ -3,8 +3,9 @@
 Run: .venv/bin/python bench/bench_mimo.py [--figures DIR]
 
 Prints the time to evaluate a 2x2 matrix at 1000 points and its RGA at 1000 frequencies (fracpp
-and python-control, integer order), the time to design each decoupler of example 2, the frequency-dependent RGA of the original and half-order Wood-Berry processes
-(dissertation figure 5.23) and the largest off-diagonal |(P D)(jw)| of each decoupler of examples 1
+and python-control, integer order), the time to design each decoupler of example 2, the
+frequency-dependent RGA of the original and half-order Wood-Berry processes (dissertation figure
+5.23) and the largest off-diagonal |(P D)(jw)| of each decoupler of examples 1
 and 2 (section 5.4.1). With --figures, writes rga_wood_berry.png, decoupled_frequency.png and,
 when ``fracpp.step_response`` is available, decoupled_step.png and decoupled_step_example2.png
 (figure 5.20/5.22 analogues).

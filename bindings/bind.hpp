@@ -17,4 +17,5 @@ void bind_identify_relay(pybind11::module_& m);
 void bind_identify_fit(pybind11::module_& m);
 void bind_peltier_protocol(pybind11::module_& m);
 void bind_peltier_host(pybind11::module_& m);
+void bind_realize(pybind11::module_& m);
 }  // namespace fracpp::bindings

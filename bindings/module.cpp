@@ -29,4 +29,5 @@ PYBIND11_MODULE(_core, m) {
   fracpp::bindings::bind_identify_fit(m);
   fracpp::bindings::bind_peltier_protocol(m);
   fracpp::bindings::bind_peltier_host(m);
+  fracpp::bindings::bind_realize(m);
 }

@@ -23,11 +23,12 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import _core
 from .approx import FrequencyResponse, SosFilter, Zpk, oustaloup
 from .lti import Fotf, FotfSum, tf
 
 __all__ = ["TfMatrix", "tf_matrix", "rga", "rga_pairing", "RgaPairing", "decoupler", "Decoupler",
-           "simplified_decoupler", "realize_filter", "RealizedFilter"]
+           "simplified_decoupler", "realize_filter", "RealizedFilter", "DecouplerFilter"]
 
 _DELAY_TOL = 1e-12
 
@@ -663,10 +664,14 @@ def simplified_decoupler(sys):
 class RealizedFilter(NamedTuple):
     """A decoupler element as a real-time discrete filter.
 
-    ``filter`` (SosFilter, step it with ``process``), ``zpk`` (the continuous rational
-    approximation), ``delay_samples`` (the element's delay as whole samples, ``round(L/dt)``, to
-    be realised as a buffer), ``omega`` and ``relative_error`` ``|H(e^{jw dt}) - G(jw)| / |G(jw)|``
-    over the band (delay excluded), ``max_relative_error``.
+    ``filter`` (SosFilter of the delay-free part, step it with ``process``), ``zpk`` (the
+    continuous rational approximation), ``delay_samples`` (the element's delay as whole samples,
+    ``round(L/dt)``), ``omega`` and ``relative_error`` ``|H(e^{jw dt}) - G(jw)| / |G(jw)|`` over the
+    band (delay excluded), ``max_relative_error``. The delay as realized by
+    :class:`DecouplerFilter`: ``delay_line_samples`` whole samples, then the Lagrange FIR
+    ``delay_taps`` (``[1.0]`` when ``L/dt`` is whole) of ``fractional_delay`` samples, and the error
+    of the whole realized element, delay included: ``relative_error_with_delay``,
+    ``max_relative_error_with_delay``.
     """
 
     filter: SosFilter
@@ -676,9 +681,31 @@ class RealizedFilter(NamedTuple):
     omega: np.ndarray
     relative_error: np.ndarray
     max_relative_error: float
+    delay_line_samples: int = 0
+    delay_taps: np.ndarray | None = None
+    fractional_delay: float = 0.0
+    relative_error_with_delay: np.ndarray | None = None
+    max_relative_error_with_delay: float = 0.0
 
 
-def realize_filter(sys, dt, omega_b=1e-3, omega_h=None, order=5, points=200):
+_APPROXIMATIONS = {"oustaloup": _core.FractionalApprox.oustaloup, "cfe": _core.FractionalApprox.cfe}
+
+
+def _approximation(name):
+    if name not in _APPROXIMATIONS:
+        raise ValueError(f"approximation must be 'oustaloup' or 'cfe', got {name!r}")
+    return _APPROXIMATIONS[name]
+
+
+def _realized_filter(r):
+    return RealizedFilter(SosFilter(np.array(r.sos)), Zpk._wrap(r.zpk), r.dt, int(round(r.element.delay / r.dt)),
+                          np.array(r.omega), np.array(r.relative_error), float(r.max_relative_error),
+                          int(r.delay_samples), np.array(r.delay_taps), float(r.fractional_delay),
+                          np.array(r.relative_error_with_delay), float(r.max_relative_error_with_delay))
+
+
+def realize_filter(sys, dt, omega_b=1e-3, omega_h=None, order=5, points=200, approximation="oustaloup",
+                   delay_order=3):
     """Realise a proper FO element as a discrete SOS filter for sampling time ``dt``.
 
     Every fractional power ``s**a`` (``a = k + f``, ``0 < f < 1``) is replaced by ``s**k`` times
@@ -687,65 +714,205 @@ def realize_filter(sys, dt, omega_b=1e-3, omega_h=None, order=5, points=200):
     sums of terms are combined into one rational function (computed in ``x = s / omega_0``,
     ``omega_0 = sqrt(omega_b omega_h)``, for conditioning), and that is mapped to z by Tustin with
     prewarping at ``omega_0`` (:meth:`SosFilter.from_zpk`). The error of the discrete filter
-    against the exact ``G(jw)`` is reported over ``[omega_b, omega_h]``.
+    against the exact ``G(jw)`` is reported over ``[omega_b, omega_h]``, without and with the delay
+    (whole samples plus a Lagrange fractional-delay FIR of order ``delay_order``). The work is
+    done in C++ (``fracpp::realize_element``).
 
     Parameters
     ----------
     omega_h : float, optional
         Upper edge of the band where the filter should be accurate; default ``0.1 * pi / dt``
         (a tenth of the Nyquist frequency; Tustin's frequency warping grows towards Nyquist).
+    approximation : {"oustaloup", "cfe"}
+        Approximation of each ``s**f``: Oustaloup, or the continued-fraction expansion of the
+        prewarped Tustin rule (order ``order``).
     """
     g = sys
     if not isinstance(g, Fotf):
         raise ValueError(f"realize_filter needs a Fotf element, got {type(g).__name__}")
-    dt = float(dt)
-    if not dt > 0:
-        raise ValueError(f"dt must be > 0, got {dt}")
-    if omega_h is None:
-        omega_h = 0.1 * np.pi / dt
-    if not 0 < omega_b < omega_h <= np.pi / dt:
-        raise ValueError(f"need 0 < omega_b < omega_h <= pi/dt, got {omega_b}, {omega_h}")
-    if not g.is_proper():
-        raise ValueError(f"{g} is improper: no causal discrete filter realises it")
-    w0 = float(np.sqrt(omega_b * omega_h))
-    approx = {}
+    r = _core.realize_element(g._c, float(dt), omega_b=float(omega_b),
+                              omega_h=None if omega_h is None else float(omega_h), order=int(order),
+                              method=_approximation(approximation), delay_order=int(delay_order),
+                              points=int(points))
+    return _realized_filter(r)
 
-    def rational(coeffs, exps):
-        # sum c * s^a as (num, den) polynomials in x = s / w0 (highest power first)
-        groups = {}
-        for c, a in zip(coeffs, exps):
-            k = int(np.floor(a + 1e-12))
-            f = round(a - k, 12)
-            if f >= 1.0 - 1e-12:
-                k, f = k + 1, 0.0
-            if f not in approx:
-                if f == 0.0:
-                    approx[f] = (np.array([1.0]), np.array([1.0]))
-                else:
-                    z = oustaloup(f, 0.1 * omega_b / w0, 10.0 * omega_h / w0, order)
-                    approx[f] = (np.real(np.poly(z.zeros)) * z.gain, np.real(np.poly(z.poles)))
-            n_f, _ = approx[f]
-            term = np.polymul(n_f, np.r_[1.0, np.zeros(k)]) * c * w0 ** a
-            groups[f] = np.polyadd(groups.get(f, np.zeros(1)), term)
-        num = np.zeros(1)
-        den = np.ones(1)
-        for f, nf in groups.items():
-            df = approx[f][1]
-            num = np.polyadd(np.polymul(num, df), np.polymul(nf, den))
-            den = np.polymul(den, df)
-        return num, den
 
-    Nn, Nd = rational(*g.num_terms())
-    Dn, Dd = rational(*g.den_terms())
-    num = np.trim_zeros(np.polymul(Nn, Dd), "f")
-    den = np.trim_zeros(np.polymul(Nd, Dn), "f")
-    zx, px = np.roots(num), np.roots(den)
-    gain = num[0] / den[0] * w0 ** (px.size - zx.size)
-    zpk = Zpk(zx * w0, px * w0, float(np.real(gain)))
-    filt = SosFilter.from_zpk(zpk, dt, prewarp_omega=w0)
-    w = np.logspace(np.log10(omega_b), np.log10(omega_h), points)
-    mag, phase, _ = filt.frequency_response(w, dt)
-    H = np.asarray(mag) * np.exp(1j * np.asarray(phase))
-    G = g.without_delay()(1j * w)
-    err = np.abs(H - G) / np.abs(G)
-    return RealizedFilter(filt, zpk, dt, int(round(g.delay / dt)), w, err, float(np.max(err)))
+def _core_element(x, where):
+    if isinstance(x, Fotf):
+        return x._c
+    if isinstance(x, FotfSum):
+        raise ValueError(f"{where} is a sum of differently delayed terms (FotfSum): a DecouplerFilter realizes "
+                         "Fotf elements only")
+    if isinstance(x, str):
+        return tf(x)._c
+    if isinstance(x, numbers.Real) and not isinstance(x, bool):
+        return _core.Fotf.constant(float(x))
+    raise ValueError(f"{where} must be a Fotf, a string or a number, got {type(x).__name__}")
+
+
+class DecouplerFilter:
+    """A whole n x n decoupler as one real-time discrete block for sampling time ``dt``.
+
+    Every element is realized as :func:`realize_filter` does (SOS of the delay-free part, the delay
+    as whole samples plus a Lagrange fractional-delay FIR), and the elements are connected either in
+    series, ``u = D r``, or as the inverted decoupler of dissertation figure 4.4, ``u = Dd r + F u``
+    with the feedback path realized as a loop: optional input limits ``lower`` / ``upper`` act
+    inside it, so the limited ``u`` is what is fed back. Where the feedback elements pass the
+    current sample straight through, the loop is algebraic and is solved exactly at every sample
+    (with limits: the fixed point ``u = sat(b + Fd u)``). The per-sample work is in C++
+    (``fracpp::mimo::DecouplerFilter``).
+
+    Parameters
+    ----------
+    decoupler : Decoupler or 2-D list
+        The result of :func:`decoupler` (``method`` "ideal" and "simplified" realize ``D`` in series,
+        "inverted" realizes ``direct`` and ``feedback``), or a 2-D list of Fotf / numbers / strings:
+        ``D`` for ``structure="series"``, the feedback matrix ``F`` (zero diagonal, ``Dd = I``) for
+        ``structure="inverted"``.
+    dt : float
+        Sampling time.
+    structure : {"series", "inverted"}, optional
+        Only for a 2-D list (a Decoupler says itself); default "series".
+    omega_b, omega_h, order, points, approximation, delay_order
+        As for :func:`realize_filter`, the same for every element.
+    lower, upper : array_like, optional
+        Per-input limits of ``u``.
+
+    Examples
+    --------
+    >>> import fracpp
+    >>> P = fracpp.tf_matrix([["1.2/(2s^0.5+1)", "0.6/(3s^0.7+1)"], ["0.5/(s^0.8+1)", "1.5/(3s^0.6+1)"]])
+    >>> block = fracpp.DecouplerFilter(fracpp.decoupler(P, "simplified"), dt=0.05)
+    >>> u = block.run([[1.0, 0.0]] * 100)   # (100, 2): u = D r, sample by sample in C++
+    """
+
+    def __init__(self, decoupler, dt, structure=None, omega_b=1e-3, omega_h=None, order=5, points=200,
+                 approximation="oustaloup", delay_order=3, lower=None, upper=None):
+        if hasattr(decoupler, "method") and hasattr(decoupler, "D"):
+            if structure is not None:
+                raise ValueError("structure is given by the Decoupler itself; pass it only with a 2-D list")
+            if decoupler.method == "inverted":
+                if not getattr(decoupler, "exact", True):
+                    raise ValueError(
+                        "the inverted decoupler of this process is non-causal (L12 < L11 or L21 < L22): its feedback "
+                        "elements -P12/P11 and -P21/P22 would need negative delays, and artificial delays inside the "
+                        "feedback loop (figure 4.4) do not decouple (P D keeps large off-diagonal terms); realize "
+                        "decoupler(P, method='simplified'), whose eq. 4.20 delays decouple exactly")
+                n = decoupler.direct.noutputs
+                direct = [[decoupler.direct[i, j] for j in range(n)] for i in range(n)]
+                feedback = [[decoupler.feedback[i, j] for j in range(n)] for i in range(n)]
+                structure = "inverted"
+            else:
+                if decoupler.D is None:
+                    raise ValueError(f"the {decoupler.method} decoupler has no realizable D: "
+                                     f"{getattr(decoupler, 'message', '')}")
+                n = decoupler.D.noutputs
+                direct = [[decoupler.D[i, j] for j in range(n)] for i in range(n)]
+                feedback = None
+                structure = "series"
+        else:
+            rows = list(decoupler)
+            n = len(rows)
+            if n == 0 or any(len(row) != n for row in rows):
+                raise ValueError("the decoupler must be a square 2-D list (n x n elements)")
+            structure = "series" if structure is None else structure
+            if structure == "series":
+                direct, feedback = rows, None
+            elif structure == "inverted":
+                direct, feedback = [[1.0 if i == j else 0.0 for j in range(n)] for i in range(n)], rows
+            else:
+                raise ValueError(f"structure must be 'series' or 'inverted', got {structure!r}")
+        name = "D" if structure == "series" else "Dd"
+        cdirect = [_core_element(direct[i][j], f"{name}[{i},{j}]") for i in range(n) for j in range(n)]
+        cfeedback = ([] if feedback is None else
+                     [_core_element(feedback[i][j], f"F[{i},{j}]") for i in range(n) for j in range(n)])
+
+        def limits(x):
+            return None if x is None else np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=float), (n,)))
+
+        self._impl = _core.DecouplerFilter(
+            _core.DecouplerStructure.series if structure == "series" else _core.DecouplerStructure.inverted,
+            cdirect, cfeedback, float(dt), omega_b=float(omega_b),
+            omega_h=None if omega_h is None else float(omega_h), order=int(order),
+            method=_approximation(approximation), delay_order=int(delay_order), points=int(points),
+            lower=limits(lower), upper=limits(upper))
+
+    @property
+    def structure(self):
+        """"series" or "inverted"."""
+        return self._impl.structure.name
+
+    @property
+    def dt(self):
+        return self._impl.dt
+
+    @property
+    def ninputs(self):
+        """Number of references r (= number of process inputs u)."""
+        return self._impl.size
+
+    noutputs = ninputs
+
+    def reset(self):
+        """Back to rest (all element states zero, status counters cleared)."""
+        self._impl.reset()
+
+    def update(self, r):
+        """One sample: references ``r`` (n,) in, process inputs ``u`` (n,) out."""
+        a = np.asarray(r, dtype=float)
+        if a.shape != (self.ninputs,):
+            raise ValueError(f"r must have shape ({self.ninputs},), got {a.shape}")
+        return np.asarray(self._impl.update(a))
+
+    def run(self, references):
+        """Whole arrays: ``references`` (samples, n) in, ``u`` (samples, n) out (continues the state)."""
+        a = np.asarray(references, dtype=float)
+        if a.ndim != 2 or a.shape[1] != self.ninputs:
+            raise ValueError(f"references must have shape (samples, {self.ninputs}), got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError("references must be finite")
+        return np.asarray(self._impl.run(np.ascontiguousarray(a)))
+
+    def status(self):
+        """Run-time record: ``success``, ``samples``, ``saturated_samples``, ``unresolved_samples``, ``message``."""
+        return self._impl.status()
+
+    def element(self, i, j):
+        """The realized element (i, j) of ``D`` (series) or ``Dd`` (inverted), as a RealizedFilter."""
+        return _realized_filter(self._impl.direct_element(int(i), int(j)))
+
+    def feedback_element(self, i, j):
+        """The realized feedback element (i, j) of the inverted structure, as a RealizedFilter."""
+        return _realized_filter(self._impl.feedback_element(int(i), int(j)))
+
+    @property
+    def omega(self):
+        """Frequencies of the error report."""
+        return np.array(self._impl.omega)
+
+    @property
+    def element_errors(self):
+        """(n, n) ``max_relative_error_with_delay`` of every direct element."""
+        return np.array(self._impl.element_errors)
+
+    @property
+    def feedback_errors(self):
+        """(n, n) ``max_relative_error_with_delay`` of every feedback element (zeros for series)."""
+        return np.array(self._impl.feedback_errors)
+
+    @property
+    def relative_error(self):
+        """Whole-block error ``||H(e^{jw dt}) - D_eq(jw)||_2 / ||D_eq(jw)||_2`` at each ``omega``."""
+        return np.array(self._impl.relative_error)
+
+    @property
+    def max_relative_error(self):
+        return float(self._impl.max_relative_error)
+
+    def frequency_response(self, omega):
+        """Realized equivalent ``H(e^{jw dt})``, shape (len(omega), n, n)."""
+        return np.asarray(self._impl.frequency_response(np.atleast_1d(np.asarray(omega, dtype=float))))
+
+    def exact_response(self, omega):
+        """Exact ``D_eq(jw)`` (``D`` or ``(I - F)^-1 Dd``), shape (len(omega), n, n)."""
+        return np.asarray(self._impl.exact_response(np.atleast_1d(np.asarray(omega, dtype=float))))

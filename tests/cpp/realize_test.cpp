@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 #include <stdexcept>
@@ -309,6 +310,8 @@ void check_decoupled(const Fopdt (&P)[2][2], double dt, std::vector<double> targ
           bound += zoh * std::abs(P[o_][j].at(std::abs(wk))) * dmag(j, c, w) * (1.0 + e);
         }
       }
+      std::printf("  w = %.3g rad/s, r%d -> y%d: off-diagonal %.3g, bound %.3g, P%d%d alone %.3g\n", w, c + 1,
+                  o_ + 1, measured, bound, o_ + 1, c + 1, std::abs(P[o_][c].at(w)));
       EXPECT_LE(measured, bound) << "w = " << w << ", reference " << c;
       // and the decoupling is worth the name: the bound is far below the interaction it removes
       EXPECT_LT(bound, 0.1 * std::abs(P[o_][c].at(w))) << "w = " << w;

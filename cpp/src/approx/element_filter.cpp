@@ -1,6 +1,7 @@
 #include "fracpp/approx/element_filter.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <complex>
 #include <map>
 #include <stdexcept>
@@ -52,12 +53,35 @@ Poly poly_from_roots(const Eigen::VectorXcd& roots, double gain) {
   return out;
 }
 
-// Approximation of x^f (x = s / omega_0) as num(x) / den(x).
-std::pair<Poly, Poly> fractional_power(double f, double w0, double dt, const ElementFilterOptions& o) {
-  if (f == 0.0) return {Poly{1.0}, Poly{1.0}};
+Eigen::VectorXcd roots_of(const Poly& p) {
+  std::vector<long double> c(p.begin(), p.end());
+  if (c.size() <= 1) return Eigen::VectorXcd(0);
+  return polynomial_roots(c);
+}
+
+void trim(Poly& p) {
+  while (p.size() > 1 && p.back() == 0.0) p.pop_back();
+}
+
+Eigen::VectorXcd concat(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+  Eigen::VectorXcd out(a.size() + b.size());
+  out << a, b;
+  return out;
+}
+
+// Approximation of x^f (x = s / omega_0) as num(x) / den(x), with the roots of den kept: the
+// denominator of a sum of terms is the product of these, so its roots need no root finding.
+struct Power {
+  Poly num, den;
+  Eigen::VectorXcd den_roots;
+  double den_lead = 1.0;
+};
+
+Power fractional_power(double f, double w0, double dt, const ElementFilterOptions& o) {
+  if (f == 0.0) return {Poly{1.0}, Poly{1.0}, Eigen::VectorXcd(0), 1.0};
   if (o.method == FractionalApprox::oustaloup) {
     const Zpk z = oustaloup(f, 0.1 * o.omega_b / w0, 10.0 * o.omega_h / w0, o.order);
-    return {poly_from_roots(z.zeros(), z.gain()), poly_from_roots(z.poles(), 1.0)};
+    return {poly_from_roots(z.zeros(), z.gain()), poly_from_roots(z.poles(), 1.0), z.poles(), 1.0};
   }
   // CFE of (c (1 - z^-1)/(1 + z^-1))^f with the prewarped c: cfe() for the sampling time 2 / c.
   // z^-1 = (1 - q)/(1 + q), q = s / c = rho x, turns sum a_k z^-k (degree n) into
@@ -79,12 +103,21 @@ std::pair<Poly, Poly> fractional_power(double f, double w0, double dt, const Ele
   Poly num = substitute(h.num());
   const double scale = std::pow(w0, -f);  // s^f = w0^f x^f
   for (double& v : num) v *= scale;
-  return {num, substitute(h.den())};
+  Poly den = substitute(h.den());
+  trim(den);
+  return {num, den, roots_of(den), den.back()};
 }
 
-// sum_i c_i s^(a_i) as num(x) / den(x), x = s / w0, each fractional part approximated once.
-std::pair<Poly, Poly> rational(const Eigen::VectorXd& coeffs, const Eigen::VectorXd& exps, double w0, double dt,
-                               const ElementFilterOptions& o, std::map<double, std::pair<Poly, Poly>>& cache) {
+// sum_i c_i s^(a_i) = num(x) / den(x), x = s / w0, each fractional part approximated once; den is
+// returned by its roots and leading coefficient.
+struct Rational {
+  Poly num;
+  Eigen::VectorXcd den_roots;
+  double den_lead = 1.0;
+};
+
+Rational rational(const Eigen::VectorXd& coeffs, const Eigen::VectorXd& exps, double w0, double dt,
+                  const ElementFilterOptions& o, std::map<double, Power>& cache) {
   std::map<double, Poly> groups;
   for (Eigen::Index i = 0; i < coeffs.size(); ++i) {
     const double a = exps(i);
@@ -99,27 +132,38 @@ std::pair<Poly, Poly> rational(const Eigen::VectorXd& coeffs, const Eigen::Vecto
     if (it == cache.end()) it = cache.emplace(f, fractional_power(f, w0, dt, o)).first;
     Poly term(static_cast<std::size_t>(k), 0.0);
     const double scale = coeffs(i) * std::pow(w0, a);
-    for (double v : it->second.first) term.push_back(v * scale);
+    for (double v : it->second.num) term.push_back(v * scale);
     auto g = groups.find(f);
     groups[f] = g == groups.end() ? term : poly_add(g->second, term);
   }
-  Poly num{0.0}, den{1.0};
+  Rational r{Poly{0.0}, Eigen::VectorXcd(0), 1.0};
+  Poly den{1.0};
   for (const auto& [f, nf] : groups) {
-    const Poly& df = cache.at(f).second;
-    num = poly_add(poly_mul(num, df), poly_mul(nf, den));
-    den = poly_mul(den, df);
+    const Power& p = cache.at(f);
+    r.num = poly_add(poly_mul(r.num, p.den), poly_mul(nf, den));
+    den = poly_mul(den, p.den);
+    r.den_roots = concat(r.den_roots, p.den_roots);
+    r.den_lead *= p.den_lead;
   }
-  return {num, den};
+  trim(r.num);
+  return r;
 }
 
-Eigen::VectorXcd roots_of(Poly p) {
-  std::vector<long double> c(p.begin(), p.end());
-  if (c.size() <= 1) return Eigen::VectorXcd(0);
-  return polynomial_roots(c);
-}
-
-void trim(Poly& p) {
-  while (p.size() > 1 && p.back() == 0.0) p.pop_back();
+// Removes zero/pole pairs that are exactly equal (common factors of the approximations).
+void cancel_common(Eigen::VectorXcd& zeros, Eigen::VectorXcd& poles) {
+  std::vector<std::complex<double>> z(zeros.data(), zeros.data() + zeros.size());
+  std::vector<std::complex<double>> p(poles.data(), poles.data() + poles.size());
+  for (std::size_t i = 0; i < z.size();) {
+    const auto it = std::find(p.begin(), p.end(), z[i]);
+    if (it != p.end()) {
+      p.erase(it);
+      z.erase(z.begin() + static_cast<std::ptrdiff_t>(i));
+    } else {
+      ++i;
+    }
+  }
+  zeros = Eigen::Map<Eigen::VectorXcd>(z.data(), static_cast<Eigen::Index>(z.size()));
+  poles = Eigen::Map<Eigen::VectorXcd>(p.data(), static_cast<Eigen::Index>(p.size()));
 }
 
 }  // namespace
@@ -193,14 +237,15 @@ RealizedElement realize_element(const Fotf& g, double dt, const ElementFilterOpt
     return r;
   }
 
-  std::map<double, std::pair<Poly, Poly>> cache;
-  auto [nn, nd] = rational(g.num_coeffs(), g.num_exponents(), w0, dt, o, cache);
-  auto [dn, dd] = rational(g.den_coeffs(), g.den_exponents(), w0, dt, o, cache);
-  Poly num = poly_mul(nn, dd), den = poly_mul(nd, dn);
-  trim(num);
-  trim(den);
-  const Eigen::VectorXcd zx = roots_of(num), px = roots_of(den);
-  const double gain = num.back() / den.back() * std::pow(w0, static_cast<double>(px.size() - zx.size()));
+  // G = (Nn / Nd) / (Dn / Dd): zeros are the roots of Nn and Dd, poles those of Nd and Dn; only the
+  // sums Nn and Dn need root finding (the product of the whole polynomials would be ill-conditioned).
+  std::map<double, Power> cache;
+  const Rational n = rational(g.num_coeffs(), g.num_exponents(), w0, dt, o, cache);
+  const Rational d = rational(g.den_coeffs(), g.den_exponents(), w0, dt, o, cache);
+  Eigen::VectorXcd zx = concat(roots_of(n.num), d.den_roots), px = concat(n.den_roots, roots_of(d.num));
+  cancel_common(zx, px);
+  const double gain = n.num.back() * d.den_lead / (n.den_lead * d.num.back()) *
+                      std::pow(w0, static_cast<double>(px.size() - zx.size()));
   r.zpk = Zpk(zx * w0, px * w0, gain);
   r.sos = tustin_sos(r.zpk, dt, w0);
 

@@ -446,3 +446,30 @@ TEST(DecouplerFilter, RefusesBadStructure) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(DecouplerFilter, RunEigenUpdateAndResetAgree) {
+  DecouplerFilter d = DecouplerFilter::series(simplified(kEx2), 0.07);
+  const int N = 400;
+  std::vector<double> r(2 * N), u(2 * N);
+  for (int k = 0; k < 2 * N; ++k) r[static_cast<std::size_t>(k)] = std::sin(0.37 * k) + (k % 2 ? 0.5 : -0.2);
+  d.run(r.data(), u.data(), N);
+  EXPECT_EQ(d.status().samples, N);
+  d.reset();
+  EXPECT_EQ(d.status().samples, 0);
+  Eigen::Vector2d rk, uk;
+  for (int k = 0; k < N; ++k) {
+    rk << r[2 * static_cast<std::size_t>(k)], r[2 * static_cast<std::size_t>(k) + 1];
+    d.update(rk, uk);
+    EXPECT_EQ(uk(0), u[2 * static_cast<std::size_t>(k)]);
+    EXPECT_EQ(uk(1), u[2 * static_cast<std::size_t>(k) + 1]);
+  }
+  Eigen::Vector3d wrong;
+  EXPECT_THROW(d.update(wrong, uk), std::invalid_argument);
+  const double bad[2] = {std::nan(""), 0.0};
+  double out[2];
+  EXPECT_THROW(d.update(bad, out), std::invalid_argument);
+}
+
+}  // namespace

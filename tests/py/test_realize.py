@@ -195,3 +195,26 @@ def test_decoupler_filter_refusals():
         block.run(np.zeros((5, 3)))
     with pytest.raises(ValueError, match="finite"):
         block.update([np.nan, 0.0])
+
+
+def test_inverted_block_error_and_why_example_2_is_refused():
+    # example 1: the block's exact response is (I - F)^-1 of figure 4.4, from the closed forms
+    res = fracpp.decoupler(tf_matrix(EX1), "inverted")
+    block = fracpp.DecouplerFilter(res, dt=0.05)
+    w = block.omega
+    s = 1j * w
+    d12, d21 = -EX1_F[0][1](s) / EX1_F[0][0](s), -EX1_F[1][0](s) / EX1_F[1][1](s)
+    Deq = np.stack([np.stack([np.ones_like(s), d12], -1), np.stack([d21, np.ones_like(s)], -1)], -2)
+    Deq /= (1 - d12 * d21)[:, None, None]
+    np.testing.assert_allclose(block.exact_response(w), Deq, rtol=1e-10)
+    err = np.linalg.norm(block.frequency_response(w) - Deq, ord=2, axis=(1, 2)) / np.linalg.norm(Deq, ord=2, axis=(1, 2))
+    np.testing.assert_allclose(err, block.relative_error, rtol=1e-8, atol=1e-12)
+    assert block.max_relative_error < 0.05
+    # example 2: with the eq. 4.20 delays inside the loop, P (I - F)^-1 is far from diagonal, which is
+    # why DecouplerFilter refuses that design and points to the simplified one
+    res2 = fracpp.decoupler(tf_matrix(EX2), "inverted")
+    F = [[res2.feedback[i, j] for j in range(2)] for i in range(2)]
+    forced = fracpp.DecouplerFilter(F, dt=0.1, structure="inverted")
+    w2 = np.logspace(-3, np.log10(0.3), 50)
+    PD = tf_matrix(EX2)(1j * w2) @ forced.exact_response(w2)
+    assert np.max(np.abs(PD[:, 0, 1])) > 1.0

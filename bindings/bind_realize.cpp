@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "bind.hpp"
-#include "fracpp/approx/element_filter.hpp"
+#include "fracpp/lti/element_filter.hpp"
 #include "fracpp/common/validate.hpp"
 #include "fracpp/mimo/decoupler_filter.hpp"
 

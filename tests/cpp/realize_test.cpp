@@ -12,7 +12,7 @@
 
 #include <Eigen/Dense>
 
-#include "fracpp/approx/element_filter.hpp"
+#include "fracpp/lti/element_filter.hpp"
 #include "fracpp/lti/fotf.hpp"
 #include "fracpp/mimo/decoupler_filter.hpp"
 #include "fracpp/special/mittag_leffler.hpp"

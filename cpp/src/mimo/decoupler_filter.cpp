@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <variant>
 
 #include <Eigen/SVD>
 
@@ -144,6 +145,36 @@ DecouplerFilter::DecouplerFilter(DecouplerStructure structure, const std::vector
     relative_error_(k) = scale > 0.0 ? err / scale : err;
   }
   max_relative_error_ = relative_error_.size() ? relative_error_.maxCoeff() : 0.0;
+}
+
+namespace {
+std::vector<Fotf> fotf_elements(const TfMatrix& M, const char* name) {
+  std::vector<Fotf> out;
+  for (Eigen::Index i = 0; i < M.noutputs(); ++i) {
+    for (Eigen::Index j = 0; j < M.ninputs(); ++j) {
+      const Fotf* g = std::get_if<Fotf>(&M(i, j));
+      if (g == nullptr) {
+        throw std::invalid_argument(std::string(name) + "[" + std::to_string(i) + "," + std::to_string(j) +
+                                    "] is a sum of differently delayed terms; realize its terms separately");
+      }
+      out.push_back(*g);
+    }
+  }
+  return out;
+}
+}  // namespace
+
+DecouplerFilter DecouplerFilter::from_design(const Decoupler& design, double dt, const DecouplerFilterOptions& options) {
+  const bool inverted = design.method == DecouplerMethod::inverted;
+  if (!design.exact || (inverted ? !(design.direct && design.feedback) : !design.D)) {
+    throw std::domain_error("the " + to_string(design.method) + " design has no realizable decoupler: " +
+                            design.message);
+  }
+  if (inverted) {
+    return DecouplerFilter(DecouplerStructure::inverted, fotf_elements(*design.direct, "direct"),
+                           fotf_elements(*design.feedback, "feedback"), dt, options);
+  }
+  return series(fotf_elements(*design.D, "D"), dt, options);
 }
 
 DecouplerFilter DecouplerFilter::series(const std::vector<Fotf>& D, double dt, const DecouplerFilterOptions& options) {

@@ -11,8 +11,9 @@
 
 #include <Eigen/Dense>
 
-#include "fracpp/approx/element_filter.hpp"
+#include "fracpp/lti/element_filter.hpp"
 #include "fracpp/lti/fotf.hpp"
+#include "fracpp/mimo/decoupler.hpp"
 
 namespace fracpp::mimo {
 
@@ -67,6 +68,11 @@ class DecouplerFilter {
   /// Inverted decoupler of figure 4.4 with Dd = I and feedback F (the off-diagonals -P_ij / P_ii).
   static DecouplerFilter inverted(const std::vector<Fotf>& feedback, double dt,
                                   const DecouplerFilterOptions& options = {});
+  /// The block of a designed decoupler: inverted designs as figure 4.4 (direct and feedback),
+  /// the others in series with D. Throws std::domain_error for a design that is not exact (a
+  /// refused non-causal inverted decoupler, a singular process: the design's message says why)
+  /// and std::invalid_argument for an element that is a sum of differently delayed terms.
+  static DecouplerFilter from_design(const Decoupler& design, double dt, const DecouplerFilterOptions& options = {});
 
   DecouplerStructure structure() const { return structure_; }
   int size() const { return n_; }

@@ -1,4 +1,4 @@
-#include "fracpp/approx/element_filter.hpp"
+#include "fracpp/lti/element_filter.hpp"
 
 #include <cmath>
 #include <algorithm>

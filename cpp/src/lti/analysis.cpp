@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "fracpp/approx/polynomial.hpp"
+#include "fracpp/lti/roots.hpp"
 
 namespace fracpp {
 
@@ -16,42 +17,10 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Continued-fraction convergents of x >= 0; the first p/q with |x - p/q| <= tol and q <= max_q.
-bool rational(double x, int max_q, double tol, long* p_out, long* q_out) {
-  long p0 = 0, q0 = 1, p1 = 1, q1 = 0;
-  double r = x;
-  for (int it = 0; it < 64; ++it) {
-    const double a = std::floor(r);
-    if (a > 1e12) break;
-    const long ai = static_cast<long>(a);
-    const long p2 = ai * p1 + p0, q2 = ai * q1 + q0;
-    if (q2 > max_q) break;
-    if (std::abs(x - static_cast<double>(p2) / static_cast<double>(q2)) <= tol) {
-      *p_out = p2;
-      *q_out = q2;
-      return true;
-    }
-    p0 = p1; q0 = q1; p1 = p2; q1 = q2;
-    const double frac = r - a;
-    if (frac <= 0) break;
-    r = 1.0 / frac;
-  }
-  return false;
-}
-
 std::vector<long double> w_coefficients(const Eigen::VectorXd& c, const Eigen::VectorXi& powers, int degree) {
   std::vector<long double> out(static_cast<std::size_t>(degree) + 1, 0.0L);
   for (Eigen::Index i = 0; i < c.size(); ++i) out[static_cast<std::size_t>(powers(i))] += c(i);
   return out;
-}
-
-double sheet_angle(int lambda) { return kPi / lambda; }
-
-// First sheet: -pi/lambda < arg w <= pi/lambda (s = w^lambda then has -pi < arg s <= pi).
-bool on_sheet(cd w, int lambda) {
-  if (w == cd(0, 0)) return true;
-  const double a = std::arg(w), lim = sheet_angle(lambda);
-  return (a > -lim * (1 - 1e-12) && a <= lim * (1 + 1e-12));
 }
 
 cd ipow(cd w, int lambda) {
@@ -61,22 +30,18 @@ cd ipow(cd w, int lambda) {
   return r;
 }
 
-FoRoots roots_of(const Eigen::VectorXd& c, const Eigen::VectorXi& powers, int degree, int lambda) {
+FoRoots roots_of(const Eigen::VectorXd& c, const Eigen::VectorXd& e, int lambda, int max_degree) {
+  RootOptions o;
+  o.lambda = lambda;
+  o.max_degree = max_degree;
+  const FirstSheetRoots f = first_sheet_roots(c, e, o);
   FoRoots r;
   r.lambda = lambda;
-  if (degree == 0) {
-    r.w.resize(0);
-    r.s.resize(0);
-    return r;
-  }
-  r.w = polynomial_roots(w_coefficients(c, powers, degree));
-  std::vector<cd> s;
-  for (Eigen::Index i = 0; i < r.w.size(); ++i) {
-    const bool on = on_sheet(r.w(i), lambda);
-    r.first_sheet.push_back(on);
-    if (on) s.push_back(ipow(r.w(i), lambda));
-  }
-  r.s = Eigen::Map<Eigen::VectorXcd>(s.data(), static_cast<Eigen::Index>(s.size()));
+  r.method = f.method;
+  r.max_error = f.max_error;
+  r.w = f.w;
+  if (f.method == RootMethod::companion) r.first_sheet = f.on_sheet;
+  r.s = f.first_sheet();
   return r;
 }
 
@@ -88,32 +53,20 @@ CommensurateOrder checked_order(const Fotf& G, int max_denominator, int max_degr
                             " (irrational or very fine orders): poles/zeros per theorem 1 are not defined; use "
                             "stability(), which falls back to the argument principle");
   }
-  if (std::max(c.num_degree, c.den_degree) > max_degree) {
-    throw std::domain_error("fractional degree " + std::to_string(std::max(c.num_degree, c.den_degree)) +
-                            " exceeds max_degree " + std::to_string(max_degree));
-  }
+  if (max_degree < 0) throw std::invalid_argument("max_degree must be >= 0, got " + std::to_string(max_degree));
   return c;
 }
 
 }  // namespace
 
 CommensurateOrder commensurate_order(const Fotf& G, int max_denominator, double tolerance) {
-  if (max_denominator < 1) throw std::invalid_argument("max_denominator must be >= 1, got " + std::to_string(max_denominator));
   CommensurateOrder c;
-  std::vector<long> ps, qs;
-  long lambda = 1;
-  auto collect = [&](const Eigen::VectorXd& e) {
-    for (Eigen::Index i = 0; i < e.size(); ++i) {
-      long p = 0, q = 1;
-      if (!rational(e(i), max_denominator, tolerance, &p, &q)) return false;
-      lambda = std::lcm(lambda, q);
-      if (lambda > max_denominator) return false;
-    }
-    return true;
-  };
-  if (!collect(G.num_exponents()) || !collect(G.den_exponents())) return c;
+  Eigen::VectorXd all(G.num_exponents().size() + G.den_exponents().size());
+  all << G.num_exponents(), G.den_exponents();
+  const int lambda = commensurate_lambda(all, max_denominator, tolerance);
+  if (lambda == 0) return c;
   c.commensurate = true;
-  c.lambda = static_cast<int>(lambda);
+  c.lambda = lambda;
   auto powers = [&](const Eigen::VectorXd& e) {
     Eigen::VectorXi k(e.size());
     for (Eigen::Index i = 0; i < e.size(); ++i) {
@@ -131,7 +84,7 @@ CommensurateOrder commensurate_order(const Fotf& G, int max_denominator, double 
 
 FoRoots pole_roots(const Fotf& G, int max_denominator, int max_degree) {
   const CommensurateOrder c = checked_order(G, max_denominator, max_degree);
-  return roots_of(G.den_coeffs(), c.den_powers, c.den_degree, c.lambda);
+  return roots_of(G.den_coeffs(), G.den_exponents(), c.lambda, max_degree);
 }
 
 FoRoots zero_roots(const Fotf& G, int max_denominator, int max_degree) {
@@ -141,7 +94,7 @@ FoRoots zero_roots(const Fotf& G, int max_denominator, int max_degree) {
     r.lambda = c.lambda;
     return r;
   }
-  return roots_of(G.num_coeffs(), c.num_powers, c.num_degree, c.lambda);
+  return roots_of(G.num_coeffs(), G.num_exponents(), c.lambda, max_degree);
 }
 
 StabilityResult stability(const Fotf& G, StabilityMethod method) {
@@ -314,6 +267,10 @@ RootLocus root_locus(const Fotf& G, const Eigen::Ref<const Eigen::VectorXd>& gai
   if (!G.is_proper()) throw std::domain_error("root locus needs a proper open loop (definition 4)");
   if (!(max_step > 0)) throw std::invalid_argument("max_step must be > 0");
   const CommensurateOrder c = checked_order(G, 1000, 1000);
+  if (std::max(c.num_degree, c.den_degree) > 1000) {
+    throw std::domain_error("fractional degree " + std::to_string(std::max(c.num_degree, c.den_degree)) +
+                            " exceeds max_degree 1000");
+  }
   for (Eigen::Index i = 0; i < gains.size(); ++i)
     if (!std::isfinite(gains(i)) || gains(i) < 0) throw std::invalid_argument("gains must be finite and >= 0");
   const int n = c.den_degree;
@@ -321,9 +278,11 @@ RootLocus root_locus(const Fotf& G, const Eigen::Ref<const Eigen::VectorXd>& gai
   const auto num = w_coefficients(G.num_coeffs(), c.num_powers, n);
   RootLocus rl;
   rl.lambda = c.lambda;
-  const FoRoots p = pole_roots(G), z = zero_roots(G);
+  const FoRoots p = pole_roots(G, 1000, 1000), z = zero_roots(G, 1000, 1000);
   rl.open_loop_poles_w = p.w;
   rl.open_loop_zeros_w = z.w;
+  rl.open_loop_poles_s = p.s;
+  rl.open_loop_zeros_s = z.s;
   Eigen::VectorXd K;
   if (gains.size() == 0) {
     const double scale = std::abs(G.den_coeffs()(G.den_coeffs().size() - 1) / G.num_coeffs()(G.num_coeffs().size() - 1));
@@ -371,7 +330,7 @@ RootLocus root_locus(const Fotf& G, const Eigen::Ref<const Eigen::VectorXd>& gai
       rl.w(k, j) = wv;
       const bool finite = std::isfinite(wv.real()) && std::isfinite(wv.imag());
       rl.s(k, j) = finite ? ipow(wv, c.lambda) : cd(kNaN, kNaN);
-      rl.on_first_sheet(k, j) = finite && on_sheet(wv, c.lambda);
+      rl.on_first_sheet(k, j) = finite && on_first_sheet(wv, c.lambda);
     }
   const int na = c.den_degree - c.num_degree;
   if (na > 0) {

@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "fracpp/approx/polynomial.hpp"
 #include "fracpp/common/validate.hpp"
+#include "fracpp/lti/roots.hpp"
 
 namespace fracpp {
 namespace {
@@ -325,91 +325,29 @@ double FoRational::initial_value() const {
   return bt / at > 0.0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
 }
 
-namespace {
-
-// Roots in w of sum a_j w^{round(alpha_j q)}; returns s = w^q for |arg w| < limit * pi / q.
-std::vector<cd> commensurate_candidates(const Eigen::VectorXd& a, const Eigen::VectorXd& alpha, int q,
-                                        double limit) {
-  int deg = 0;
-  for (Eigen::Index j = 0; j < a.size(); ++j) deg = std::max(deg, static_cast<int>(std::lround(alpha(j) * q)));
-  std::vector<long double> c(static_cast<std::size_t>(deg) + 1, 0.0L);
-  for (Eigen::Index j = 0; j < a.size(); ++j) c[static_cast<std::size_t>(std::lround(alpha(j) * q))] += a(j);
-  std::vector<cd> out;
-  while (!c.empty() && c.back() == 0.0L) c.pop_back();
-  if (c.size() < 2) return out;
-  const Eigen::VectorXcd w = polynomial_roots(c);
-  for (Eigen::Index i = 0; i < w.size(); ++i) {
-    const double r = std::abs(w(i)), ph = std::arg(w(i));
-    if (r == 0.0 || std::abs(ph) >= limit * kPi / q) continue;
-    out.push_back(std::polar(std::pow(r, static_cast<double>(q)), ph * q));
-  }
-  return out;
-}
-
-}  // namespace
-
 Eigen::VectorXcd first_sheet_poles(const Eigen::Ref<const Eigen::VectorXd>& den_coef,
                                    const Eigen::Ref<const Eigen::VectorXd>& den_exp) {
   if (den_coef.size() != den_exp.size()) throw std::invalid_argument("den_coef and den_exp must have the same length");
   require_nonempty(static_cast<std::size_t>(den_coef.size()), "den_coef");
-  Eigen::VectorXd a, alpha;
-  {
-    std::vector<double> av, xv;
-    for (Eigen::Index j = 0; j < den_coef.size(); ++j) {
-      require_finite(den_coef(j), "den_coef");
-      require_finite(den_exp(j), "den_exp");
-      if (den_exp(j) < 0.0) throw std::invalid_argument("den_exp must be >= 0");
-      if (den_coef(j) != 0.0) av.push_back(den_coef(j)), xv.push_back(den_exp(j));
-    }
-    if (av.empty()) throw std::invalid_argument("den_coef must not be all zero");
-    a = Eigen::Map<Eigen::VectorXd>(av.data(), static_cast<Eigen::Index>(av.size()));
-    alpha = Eigen::Map<Eigen::VectorXd>(xv.data(), static_cast<Eigen::Index>(xv.size()));
+  for (Eigen::Index j = 0; j < den_coef.size(); ++j) {
+    require_finite(den_coef(j), "den_coef");
+    require_finite(den_exp(j), "den_exp");
+    if (den_exp(j) < 0.0) throw std::invalid_argument("den_exp must be >= 0");
   }
-  const double amax = alpha.maxCoeff();
-  int q_exact = 0;
-  for (int q = 1; q <= 1000 && amax * q <= 400.0; ++q) {
-    bool ok = true;
-    for (Eigen::Index j = 0; j < alpha.size() && ok; ++j) ok = std::abs(alpha(j) * q - std::round(alpha(j) * q)) <= 1e-9 * q;
-    if (ok) { q_exact = q; break; }
-  }
-  const FoRational D(Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1), a, alpha, 0);
-  auto scale = [&](cd s) {
-    double m = 0.0;
-    for (Eigen::Index j = 0; j < a.size(); ++j) m += std::abs(a(j)) * std::pow(std::abs(s), alpha(j));
-    return m;
-  };
-  std::vector<cd> cand;
-  if (q_exact > 0) {
-    cand = commensurate_candidates(a, alpha, q_exact, 1.0);
-  } else {
-    for (int q : {10, 16, 20}) {
-      if (amax * q > 400.0) break;
-      auto c = commensurate_candidates(a, alpha, q, 1.5);
-      cand.insert(cand.end(), c.begin(), c.end());
-    }
-  }
+  if ((den_coef.array() == 0.0).all()) throw std::invalid_argument("den_coef must not be all zero");
+  const FirstSheetRoots r = first_sheet_roots(den_coef, den_exp);
+  // The branch point s = 0 and roots on the cut lie inside the talbot contour, which treats them;
+  // only poles off the cut get their principal parts subtracted.
   std::vector<cd> out;
-  for (cd s : cand) {
-    // Newton polish on the exact denominator (principal branch); also for the commensurate case,
-    // where it removes the error of forming w^q.
-    bool ok = true;
-    for (int it = 0; it < 40; ++it) {
-      const cd dp = D.den_derivative(s);
-      if (dp == 0.0 || !std::isfinite(std::abs(s))) { ok = false; break; }
-      const cd step = D.den(s) / dp;
-      s -= step;
-      if (s == 0.0) { ok = false; break; }
-      if (std::abs(step) <= 1e-15 * std::abs(s)) break;
-    }
-    if (!ok || !std::isfinite(std::abs(s)) || std::abs(std::arg(s)) >= kPi * (1.0 - 1e-12)) continue;
-    if (std::abs(D.den(s)) > 1e-10 * scale(s)) continue;
+  for (Eigen::Index i = 0; i < r.s.size(); ++i) {
+    const std::size_t ui = static_cast<std::size_t>(i);
+    const cd s = r.s(i);
+    if (!r.on_sheet[ui] || r.on_cut[ui] || s == cd(0.0, 0.0) || !(r.error(i) <= kRootResidualTolerance)) continue;
     bool dup = false;
     for (cd o : out) dup = dup || std::abs(o - s) <= 1e-8 * (1.0 + std::abs(s));
     if (!dup) out.push_back(s);
   }
-  Eigen::VectorXcd res(static_cast<Eigen::Index>(out.size()));
-  for (std::size_t i = 0; i < out.size(); ++i) res(static_cast<Eigen::Index>(i)) = out[i];
-  return res;
+  return Eigen::Map<Eigen::VectorXcd>(out.data(), static_cast<Eigen::Index>(out.size()));
 }
 
 InverseLaplaceResult invert_laplace(const FoRational& F, const Eigen::Ref<const Eigen::VectorXd>& t,

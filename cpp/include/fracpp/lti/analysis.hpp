@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include "fracpp/lti/fotf.hpp"
+#include "fracpp/lti/roots.hpp"
 
 namespace fracpp {
 
@@ -25,18 +26,22 @@ struct CommensurateOrder {
 };
 CommensurateOrder commensurate_order(const Fotf& G, int max_denominator = 1000, double tolerance = 1e-9);
 
-/// Roots of a commensurate fractional polynomial in the w = s^(1/lambda) plane (theorem 1:
-/// exactly fdeg of them), via companion-matrix eigenvalues, with the first-sheet flags
-/// (-pi/lambda < arg w <= pi/lambda) and s = w^lambda for those.
+/// Roots of the denominator (poles) or numerator (zeros) of a commensurate G, through
+/// first_sheet_roots() (lti/roots.hpp) in the w = s^(1/lambda) plane of G's fundamental order
+/// (theorem 1: exactly fdeg roots), with its sheet convention -pi/lambda < arg w <= pi/lambda.
 struct FoRoots {
   int lambda = 0;
-  Eigen::VectorXcd w;                 ///< all fdeg roots
-  std::vector<bool> first_sheet;      ///< per root in w
-  Eigen::VectorXcd s;                 ///< first-sheet roots mapped to s = w^lambda
+  RootMethod method = RootMethod::companion;
+  Eigen::VectorXcd w;                 ///< companion: all fdeg roots; search: empty
+  std::vector<bool> first_sheet;      ///< companion: per root in w; search: empty
+  Eigen::VectorXcd s;                 ///< the first-sheet roots in s (s = w^lambda)
+  double max_error = 0.0;             ///< max relative residual of s (first_sheet_roots)
 };
-/// Throws std::domain_error if G is not commensurate or the degree exceeds max_degree.
-FoRoots pole_roots(const Fotf& G, int max_denominator = 1000, int max_degree = 1000);
-FoRoots zero_roots(const Fotf& G, int max_denominator = 1000, int max_degree = 1000);
+/// Throws std::domain_error if G is not commensurate with lambda <= max_denominator (theorem 1
+/// needs it). A fractional degree above max_degree takes first_sheet_roots()' search path
+/// (w empty) instead of a large companion eigenproblem.
+FoRoots pole_roots(const Fotf& G, int max_denominator = 1000, int max_degree = kCompanionMaxDegree);
+FoRoots zero_roots(const Fotf& G, int max_denominator = 1000, int max_degree = kCompanionMaxDegree);
 
 enum class StabilityMethod { automatic, matignon, argument_principle };
 
@@ -89,6 +94,7 @@ struct RootLocus {
   Eigen::MatrixXcd s;                    ///< w^lambda (meaningful where on_first_sheet)
   Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> on_first_sheet;
   Eigen::VectorXcd open_loop_poles_w, open_loop_zeros_w;
+  Eigen::VectorXcd open_loop_poles_s, open_loop_zeros_s;  ///< their first-sheet images
   /// Theorem 2 in the w plane: n - m asymptotes from centroid (sum p - sum z)/(n - m) at angles
   /// (2h+1) pi/(n - m); those with |angle| < pi/lambda are on the first sheet and point in the s
   /// plane at lambda * angle.

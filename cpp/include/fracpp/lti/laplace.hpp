@@ -98,14 +98,12 @@ class FoRational {
   int k_;
 };
 
-/// Poles on the first Riemann sheet (|arg s| < pi, s != 0) of 1 / sum_j a_j s^alpha_j, one per
-/// conjugate pair is not assumed: all are returned. Commensurate orders (every alpha_j q an
-/// integer within 1e-9 for some q <= 1000, degree <= 400): roots of the polynomial in w = s^(1/q)
-/// (companion matrix, approx/polynomial.hpp) kept when |arg w| < pi / q (dissertation theorem 1).
-/// Otherwise (irrational orders) a heuristic: roots of the rounded commensurate approximations
-/// for q = 10, 16 and 20 as starting points, polished by Newton's method on the exact
-/// denominator, kept when they converge to |D(p)| <= 1e-10 sum |a_j| |p|^alpha_j; duplicates
-/// merged. The heuristic can miss poles; the inversion's error estimate then usually flags it.
+/// The poles of 1 / sum_j a_j s^alpha_j whose principal parts the talbot method subtracts: the
+/// first-sheet roots of first_sheet_roots() (lti/roots.hpp, its sheet convention and its
+/// companion-matrix or search path) that are off the negative real axis (the cut and the branch
+/// point s = 0 lie inside the contour) and have a relative residual <= kRootResidualTolerance,
+/// duplicates (1e-8 relative) merged; all of them, not one per conjugate pair. The search path
+/// for irrational orders can miss poles; the inversion's error estimate then usually flags it.
 Eigen::VectorXcd first_sheet_poles(const Eigen::Ref<const Eigen::VectorXd>& den_coef,
                                    const Eigen::Ref<const Eigen::VectorXd>& den_exp);
 

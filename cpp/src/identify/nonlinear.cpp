@@ -3,16 +3,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <vector>
 
 #include <Eigen/Dense>
-#include <nlopt.hpp>
 
 #include "fracpp/calculus/convolution.hpp"
 #include "fracpp/common/validate.hpp"
 #include "fracpp/solvers/model.hpp"
+#include "optimize.hpp"
 
 namespace fracpp::identify {
 
@@ -334,62 +335,46 @@ HammersteinFit fit_hammerstein(const Eigen::Ref<const Eigen::VectorXd>& t, const
     if (coef) *coef = c;
     return std::isfinite(sse) ? sse : std::numeric_limits<double>::infinity();
   };
-  struct Ctx {
-    decltype(evaluate)* f;
-    double lt0, lt1, lmax;
-    double alpha;  // fixed order in the scan (NaN: free)
-  };
-  auto objective = [](unsigned nz, const double* z, double*, void* data) -> double {
-    const Ctx& c = *static_cast<Ctx*>(data);
-    const double T = std::exp(c.lt0 + z[0] * (c.lt1 - c.lt0));
-    const double L = z[1] * c.lmax;
-    const double a = nz == 3 ? z[2] : c.alpha;
-    const double v = (*c.f)(T, a, L, nullptr);
+  const double lt0 = std::log(tmin), lt1 = std::log(tmax);
+  // z = (log T scaled to [0, 1], L / lmax[, alpha]); alpha fixed at the grid value when z has two entries.
+  double grid_alpha = 1.0;
+  auto objective = [&](const double* z, bool free_alpha) {
+    const double T = std::exp(lt0 + z[0] * (lt1 - lt0));
+    const double L = z[1] * lmax;
+    const double a = free_alpha ? z[2] : grid_alpha;
+    const double v = evaluate(T, a, L, nullptr);
     return std::isfinite(v) ? v : 1e300;
   };
-  Ctx ctx{&evaluate, std::log(tmin), std::log(tmax), lmax, 1.0};
+  const std::function<double(const double*)> on_grid = [&](const double* z) { return objective(z, false); };
+  const std::function<double(const double*)> all_free = [&](const double* z) { return objective(z, true); };
   const double z_of_T = 0.5;
   for (Eigen::Index g = 0; g < grid.size(); ++g) {
-    ctx.alpha = grid[g];
-    nlopt::opt o("LN_BOBYQA", 2);
-    o.set_lower_bounds(std::vector<double>{0.0, 0.0});
-    o.set_upper_bounds(std::vector<double>{1.0, lmax > 0 ? 1.0 : 0.0});
-    o.set_min_objective(objective, &ctx);
-    o.set_maxeval(options.max_evaluations);
-    o.set_xtol_rel(1e-6);
+    grid_alpha = grid[g];
+    NloptSettings settings;
+    settings.max_evaluations = options.max_evaluations;
+    settings.xtol_rel = 1e-6;
     std::vector<double> z{z_of_T, 0.0};
-    if (std::isfinite(best)) z[0] = (std::log(bT) - ctx.lt0) / (ctx.lt1 - ctx.lt0);
-    double f = 0.0;
-    try {
-      o.optimize(z, f);
-    } catch (const std::exception&) {
-      continue;
-    }
-    if (f < best) {
-      best = f;
-      bT = std::exp(ctx.lt0 + z[0] * (ctx.lt1 - ctx.lt0));
-      bL = z[1] * lmax;
+    if (std::isfinite(best)) z[0] = (std::log(bT) - lt0) / (lt1 - lt0);
+    const NloptOutcome r = nlopt_minimize(on_grid, z, {0.0, 0.0}, {1.0, lmax > 0 ? 1.0 : 0.0}, settings);
+    if (!r.ok) continue;
+    if (r.f < best) {
+      best = r.f;
+      bT = std::exp(lt0 + r.x[0] * (lt1 - lt0));
+      bL = r.x[1] * lmax;
       ba = grid[g];
     }
   }
   if (std::isfinite(best)) {
-    nlopt::opt o("LN_BOBYQA", 3);
-    o.set_lower_bounds(std::vector<double>{0.0, 0.0, 0.02});
-    o.set_upper_bounds(std::vector<double>{1.0, lmax > 0 ? 1.0 : 0.0, 1.98});
-    o.set_min_objective(objective, &ctx);
-    o.set_maxeval(options.max_evaluations);
-    o.set_xtol_rel(1e-8);
-    std::vector<double> z{(std::log(bT) - ctx.lt0) / (ctx.lt1 - ctx.lt0), lmax > 0 ? bL / lmax : 0.0, ba};
-    double f = 0.0;
-    try {
-      o.optimize(z, f);
-      if (f < best) {
-        best = f;
-        bT = std::exp(ctx.lt0 + z[0] * (ctx.lt1 - ctx.lt0));
-        bL = z[1] * lmax;
-        ba = z[2];
-      }
-    } catch (const std::exception&) {
+    NloptSettings settings;
+    settings.max_evaluations = options.max_evaluations;
+    settings.xtol_rel = 1e-8;
+    const std::vector<double> z{(std::log(bT) - lt0) / (lt1 - lt0), lmax > 0 ? bL / lmax : 0.0, ba};
+    const NloptOutcome r = nlopt_minimize(all_free, z, {0.0, 0.0, 0.02}, {1.0, lmax > 0 ? 1.0 : 0.0, 1.98}, settings);
+    if (r.ok && r.f < best) {
+      best = r.f;
+      bT = std::exp(lt0 + r.x[0] * (lt1 - lt0));
+      bL = r.x[1] * lmax;
+      ba = r.x[2];
     }
   }
   res.nfev = nfev;

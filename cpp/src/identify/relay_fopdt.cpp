@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <string>
 
-#include <nlopt.hpp>
 
 #include "fracpp/common/validate.hpp"
+#include "optimize.hpp"
 
 namespace fracpp {
 
@@ -295,26 +295,19 @@ FopdtEstimate refine_fopdt(const FopdtEstimate& initial, const std::vector<Limit
   if (!fix) add(a0, 0.02, 1.98);
   const double lmax = 3.0 * std::max(0.0, initial.L) + 5.0 * pmax / (2.0 * kPi);
   add(std::clamp(initial.L, 0.0, lmax), 0.0, lmax);
-  nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(x.size()));
-  opt.set_lower_bounds(lb);
-  opt.set_upper_bounds(ub);
-  opt.set_xtol_rel(o.xtol);
-  opt.set_maxeval(o.max_evaluations);
-  std::function<double(const std::vector<double>&)> fn = cost;
-  opt.set_min_objective(
-      [](const std::vector<double>& v, std::vector<double>&, void* data) {
-        return (*static_cast<std::function<double(const std::vector<double>&)>*>(data))(v);
-      },
-      &fn);
-  double fmin = 0.0;
-  try {
-    opt.optimize(x, fmin);
-  } catch (const std::exception& e) {
+  identify::NloptSettings settings;
+  settings.xtol_rel = o.xtol;
+  settings.max_evaluations = o.max_evaluations;
+  const std::size_t nx = x.size();
+  const std::function<double(const double*)> fn = [&](const double* z) { return cost(std::vector<double>(z, z + nx)); };
+  const identify::NloptOutcome opt = identify::nlopt_minimize(fn, x, lb, ub, settings);
+  if (!opt.ok) {
     r.success = false;
-    r.message = std::string("refinement failed: ") + e.what();
+    r.message = "refinement failed: " + opt.error;
     r.evaluations = evals;
     return r;
   }
+  x = opt.x;
   unpack(x, r.K, r.T, r.alpha, r.L);
   r.evaluations = evals;
   r.refined = true;

@@ -11,6 +11,7 @@
 #include "fracpp/lti/analysis.hpp"
 #include "fracpp/lti/fotf.hpp"
 #include "fracpp/lti/fotf_sum.hpp"
+#include "fracpp/lti/roots.hpp"
 
 namespace py = pybind11;
 
@@ -24,13 +25,13 @@ StabilityMethod parse_method(const std::string& m) {
   throw std::invalid_argument("method must be 'auto', 'matignon' or 'argument', got '" + m + "'");
 }
 
-py::dict roots_dict(const FoRoots& r) {
-  py::dict d;
-  d["lambda"] = r.lambda;
-  d["w"] = r.w;
-  d["first_sheet"] = r.first_sheet;
-  d["s"] = r.s;
-  return d;
+Eigen::VectorXcd preimages(const Eigen::Ref<const Eigen::VectorXcd>& sigma, double order) {
+  std::vector<std::complex<double>> out;
+  for (Eigen::Index i = 0; i < sigma.size(); ++i) {
+    const auto p = sheet_preimages(sigma(i), order);
+    out.insert(out.end(), p.begin(), p.end());
+  }
+  return Eigen::Map<Eigen::VectorXcd>(out.data(), static_cast<Eigen::Index>(out.size()));
 }
 }  // namespace
 
@@ -92,68 +93,102 @@ void bind_lti(py::module_& m) {
     return py::make_tuple(r.magnitude, r.phase);
   }, py::arg("sys"), py::arg("omega"));
 
-  m.def("fotf_commensurate_order", [](const Fotf& g, int max_denominator, double tolerance) {
-    const CommensurateOrder c = commensurate_order(g, max_denominator, tolerance);
-    py::dict d;
-    d["commensurate"] = c.commensurate;
-    d["lambda"] = c.lambda;
-    d["num_powers"] = c.num_powers;
-    d["den_powers"] = c.den_powers;
-    d["num_degree"] = c.num_degree;
-    d["den_degree"] = c.den_degree;
-    d["max_rounding"] = c.max_rounding;
-    return d;
-  }, py::arg("sys"), py::arg("max_denominator") = 1000, py::arg("tolerance") = 1e-9);
+  py::enum_<StabilityMethod>(m, "StabilityMethod", "How stability() decides (fracpp.stability's method strings).")
+      .value("automatic", StabilityMethod::automatic)
+      .value("matignon", StabilityMethod::matignon)
+      .value("argument_principle", StabilityMethod::argument_principle);
+  py::enum_<RootMethod>(m, "RootMethod", "How first_sheet_roots found the roots.")
+      .value("companion", RootMethod::companion)
+      .value("search", RootMethod::search);
 
-  m.def("fotf_pole_roots", [](const Fotf& g) { return roots_dict(pole_roots(g)); }, py::arg("sys"));
-  m.def("fotf_zero_roots", [](const Fotf& g) { return roots_dict(zero_roots(g)); }, py::arg("sys"));
+  py::class_<CommensurateOrder>(m, "CommensurateOrder", "Definition 3: exponents k / lambda_.")
+      .def_readonly("commensurate", &CommensurateOrder::commensurate)
+      .def_readonly("lambda_", &CommensurateOrder::lambda)
+      .def_readonly("num_powers", &CommensurateOrder::num_powers)
+      .def_readonly("den_powers", &CommensurateOrder::den_powers)
+      .def_readonly("num_degree", &CommensurateOrder::num_degree)
+      .def_readonly("den_degree", &CommensurateOrder::den_degree)
+      .def_readonly("max_rounding", &CommensurateOrder::max_rounding);
 
-  m.def("fotf_stability", [](const Fotf& g, const std::string& method) {
-    const StabilityResult r = stability(g, parse_method(method));
-    py::dict d;
-    d["stable"] = r.stable;
-    d["margin_deg"] = r.margin_deg;
-    d["rhp_poles"] = r.rhp_poles;
-    d["method"] = r.method;
-    d["error"] = r.error;
-    d["message"] = r.message;
-    return d;
-  }, py::arg("sys"), py::arg("method") = "auto");
+  py::class_<FirstSheetRoots>(m, "FirstSheetRoots",
+                              "Roots of sum a_j s^alpha_j; s, on_sheet, on_cut, error aligned (and w for companion).")
+      .def_readonly("method", &FirstSheetRoots::method)
+      .def_readonly("lambda_", &FirstSheetRoots::lambda)
+      .def_readonly("w", &FirstSheetRoots::w)
+      .def_readonly("s", &FirstSheetRoots::s)
+      .def_readonly("on_sheet", &FirstSheetRoots::on_sheet)
+      .def_readonly("on_cut", &FirstSheetRoots::on_cut)
+      .def_readonly("error", &FirstSheetRoots::error)
+      .def_readonly("max_error", &FirstSheetRoots::max_error)
+      .def_readonly("message", &FirstSheetRoots::message)
+      .def("first_sheet", &FirstSheetRoots::first_sheet);
+  m.def("first_sheet_roots",
+        [](const Eigen::Ref<const Eigen::VectorXd>& c, const Eigen::Ref<const Eigen::VectorXd>& e, int max_denominator,
+           double tolerance, int max_degree, int lambda) {
+          RootOptions o;
+          o.max_denominator = max_denominator;
+          o.tolerance = tolerance;
+          o.max_degree = max_degree;
+          o.lambda = lambda;
+          return first_sheet_roots(c, e, o);
+        },
+        py::arg("coefficients"), py::arg("exponents"), py::arg("max_denominator") = 1000, py::arg("tolerance") = 1e-9,
+        py::arg("max_degree") = kCompanionMaxDegree, py::arg("lambda_") = 0);
+  m.def("sheet_preimages", &preimages, py::arg("sigma"), py::arg("order"),
+        "First-sheet solutions s of s^order = sigma for each sigma, concatenated.");
+  m.attr("COMPANION_MAX_DEGREE") = kCompanionMaxDegree;
 
-  m.def("fotf_stability_margins", [](const Fotf& g, double wmin, double wmax, int ppd) {
-    StabilityMargins r;
-    {
-      py::gil_scoped_release release;
-      r = stability_margins(g, wmin, wmax, ppd);
-    }
-    py::dict d;
-    d["gain_margin"] = r.gain_margin;
-    d["phase_margin"] = r.phase_margin_deg;
-    d["phase_crossover"] = r.phase_crossover;
-    d["gain_crossover"] = r.gain_crossover;
-    d["phase_crossovers"] = r.phase_crossovers;
-    d["gain_crossovers"] = r.gain_crossovers;
-    return d;
-  }, py::arg("sys"), py::arg("omega_min") = 1e-4, py::arg("omega_max") = 1e4, py::arg("points_per_decade") = 200);
+  py::class_<FoRoots>(m, "FoRoots", "Poles or zeros of a commensurate Fotf in w = s^(1/lambda_).")
+      .def_readonly("lambda_", &FoRoots::lambda)
+      .def_readonly("method", &FoRoots::method)
+      .def_readonly("w", &FoRoots::w)
+      .def_readonly("first_sheet", &FoRoots::first_sheet)
+      .def_readonly("s", &FoRoots::s)
+      .def_readonly("max_error", &FoRoots::max_error);
 
-  m.def("fotf_root_locus", [](const Fotf& g, const Eigen::Ref<const Eigen::VectorXd>& gains, double max_step) {
-    RootLocus r;
-    {
-      py::gil_scoped_release release;
-      r = root_locus(g, gains, max_step);
-    }
-    py::dict d;
-    d["lambda"] = r.lambda;
-    d["gains"] = r.gains;
-    d["w"] = r.w;
-    d["s"] = r.s;
-    d["on_first_sheet"] = Eigen::MatrixXi(r.on_first_sheet.cast<int>());
-    d["poles_w"] = r.open_loop_poles_w;
-    d["zeros_w"] = r.open_loop_zeros_w;
-    d["asymptote_centroid_w"] = r.asymptote_centroid_w;
-    d["asymptote_angles_w"] = r.asymptote_angles_w;
-    d["asymptote_angles_s"] = r.asymptote_angles_s;
-    return d;
-  }, py::arg("sys"), py::arg("gains"), py::arg("max_step") = 0.05);
+  py::class_<StabilityResult>(m, "StabilityResult", "BIBO stability verdict.")
+      .def_readonly("stable", &StabilityResult::stable)
+      .def_readonly("margin_deg", &StabilityResult::margin_deg)
+      .def_readonly("rhp_poles", &StabilityResult::rhp_poles)
+      .def_readonly("method", &StabilityResult::method)
+      .def_readonly("error", &StabilityResult::error)
+      .def_readonly("message", &StabilityResult::message);
+
+  py::class_<StabilityMargins>(m, "StabilityMargins", "Gain and phase margins of a loop.")
+      .def_readonly("gain_margin", &StabilityMargins::gain_margin)
+      .def_readonly("phase_margin_deg", &StabilityMargins::phase_margin_deg)
+      .def_readonly("phase_crossover", &StabilityMargins::phase_crossover)
+      .def_readonly("gain_crossover", &StabilityMargins::gain_crossover)
+      .def_readonly("phase_crossovers", &StabilityMargins::phase_crossovers)
+      .def_readonly("gain_crossovers", &StabilityMargins::gain_crossovers);
+
+  py::class_<RootLocus>(m, "RootLocus", "Root locus of den(w) + K num(w) = 0.")
+      .def_readonly("lambda_", &RootLocus::lambda)
+      .def_readonly("gains", &RootLocus::gains)
+      .def_readonly("w", &RootLocus::w)
+      .def_readonly("s", &RootLocus::s)
+      .def_property_readonly("on_first_sheet",
+                             [](const RootLocus& r) { return Eigen::MatrixXi(r.on_first_sheet.cast<int>()); })
+      .def_readonly("open_loop_poles_w", &RootLocus::open_loop_poles_w)
+      .def_readonly("open_loop_zeros_w", &RootLocus::open_loop_zeros_w)
+      .def_readonly("open_loop_poles_s", &RootLocus::open_loop_poles_s)
+      .def_readonly("open_loop_zeros_s", &RootLocus::open_loop_zeros_s)
+      .def_readonly("asymptote_centroid_w", &RootLocus::asymptote_centroid_w)
+      .def_readonly("asymptote_angles_w", &RootLocus::asymptote_angles_w)
+      .def_readonly("asymptote_angles_s", &RootLocus::asymptote_angles_s);
+
+  m.def("fotf_commensurate_order", &commensurate_order, py::arg("sys"), py::arg("max_denominator") = 1000,
+        py::arg("tolerance") = 1e-9);
+  m.def("fotf_pole_roots", [](const Fotf& g) { return pole_roots(g); }, py::arg("sys"));
+  m.def("fotf_zero_roots", [](const Fotf& g) { return zero_roots(g); }, py::arg("sys"));
+  m.def("fotf_stability", [](const Fotf& g, const std::string& method) { return stability(g, parse_method(method)); },
+        py::arg("sys"), py::arg("method") = "auto");
+  m.def("fotf_stability_margins", &stability_margins, py::arg("sys"), py::arg("omega_min") = 1e-4,
+        py::arg("omega_max") = 1e4, py::arg("points_per_decade") = 200, py::call_guard<py::gil_scoped_release>());
+  m.def("fotf_root_locus",
+        [](const Fotf& g, const Eigen::Ref<const Eigen::VectorXd>& gains, double max_step) {
+          return root_locus(g, gains, max_step);
+        },
+        py::arg("sys"), py::arg("gains"), py::arg("max_step") = 0.05, py::call_guard<py::gil_scoped_release>());
 }
 }  // namespace fracpp::bindings

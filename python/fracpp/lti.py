@@ -33,7 +33,7 @@ from .approx import FrequencyResponse
 __all__ = [
     "Fotf", "FotfSum", "tf", "feedback", "series", "parallel", "frequency_response", "dcgain", "poles", "zeros",
     "stability", "is_stable", "StabilityResult", "commensurate_order", "CommensurateOrder",
-    "stability_margins", "StabilityMargins", "root_locus_data", "RootLocusData",
+    "stability_margins", "StabilityMargins", "root_locus_data", "RootLocusData", "first_sheet_roots",
 ]
 
 
@@ -515,24 +515,27 @@ def commensurate_order(sys, max_denominator=1000, tolerance=1e-9):
     Each exponent is matched to a fraction p/q (continued fractions, q <= max_denominator,
     |error| <= tolerance); lambda is the LCM of the q. Not commensurate if that fails.
     """
-    d = _core.fotf_commensurate_order(_as_fotf(sys)._c, int(max_denominator), float(tolerance))
-    lam = int(d["lambda"])
-    return CommensurateOrder(bool(d["commensurate"]), lam, 1.0 / lam if lam else float("nan"),
-                             int(d["num_degree"]), int(d["den_degree"]),
-                             np.asarray(d["num_powers"]), np.asarray(d["den_powers"]))
+    c = _core.fotf_commensurate_order(_as_fotf(sys)._c, int(max_denominator), float(tolerance))
+    lam = c.lambda_
+    return CommensurateOrder(c.commensurate, lam, 1.0 / lam if lam else float("nan"), c.num_degree, c.den_degree,
+                             np.asarray(c.num_powers), np.asarray(c.den_powers))
 
 
 def poles(sys):
     """Poles on the first Riemann sheet, in the s plane (s = w**lambda).
 
-    Raises ValueError for non-commensurate orders (see :func:`stability` instead).
+    The roots of the denominator in ``w = s**(1/lambda)`` come from the companion matrix, or,
+    when the fractional degree exceeds ``fracpp._core.COMPANION_MAX_DEGREE`` (e.g.
+    ``1/(s^0.999 + s^0.001 + 1)``, lambda = 1000), from the search of
+    :func:`first_sheet_roots`. Raises ValueError for non-commensurate orders (see
+    :func:`stability` instead).
     """
-    return np.asarray(_core.fotf_pole_roots(_as_fotf(sys)._c)["s"])
+    return np.asarray(_core.fotf_pole_roots(_as_fotf(sys)._c).s)
 
 
 def zeros(sys):
     """Finite zeros on the first Riemann sheet, in the s plane."""
-    return np.asarray(_core.fotf_zero_roots(_as_fotf(sys)._c)["s"])
+    return np.asarray(_core.fotf_zero_roots(_as_fotf(sys)._c).s)
 
 
 def stability(sys, method="auto"):
@@ -552,9 +555,8 @@ def stability(sys, method="auto"):
     -------
     StabilityResult
     """
-    d = _core.fotf_stability(_as_fotf(sys)._c, str(method))
-    return StabilityResult(bool(d["stable"]), float(d["margin_deg"]), d["method"], int(d["rhp_poles"]),
-                           float(d["error"]), d["message"])
+    r = _core.fotf_stability(_as_fotf(sys)._c, str(method))
+    return StabilityResult(r.stable, r.margin_deg, r.method, r.rhp_poles, r.error, r.message)
 
 
 def is_stable(sys, method="auto"):
@@ -572,14 +574,13 @@ def stability_margins(sys, omega_min=1e-4, omega_max=1e4, points_per_decade=200)
     if isinstance(sys, FotfSum):
         raise ValueError("stability_margins of a FotfSum is not implemented; use a single-delay Fotf")
     g = _as_fotf(sys)
-    d = _core.fotf_stability_margins(g._c, float(omega_min), float(omega_max), int(points_per_decade))
+    m = _core.fotf_stability_margins(g._c, float(omega_min), float(omega_max), int(points_per_decade))
     w = np.logspace(np.log10(omega_min), np.log10(omega_max),
                     int(np.ceil(np.log10(omega_max / omega_min) * points_per_decade)) + 1)
     dist = np.abs(1 + g(1j * w))
     k = int(np.argmin(dist))
-    return StabilityMargins(float(d["gain_margin"]), float(d["phase_margin"]), float(dist[k]),
-                            float(d["phase_crossover"]), float(d["gain_crossover"]), float(w[k]),
-                            np.asarray(d["phase_crossovers"]), np.asarray(d["gain_crossovers"]))
+    return StabilityMargins(m.gain_margin, m.phase_margin_deg, float(dist[k]), m.phase_crossover, m.gain_crossover,
+                            float(w[k]), np.asarray(m.phase_crossovers), np.asarray(m.gain_crossovers))
 
 
 def root_locus_data(sys, gains=None, max_step=0.05):
@@ -597,16 +598,41 @@ def root_locus_data(sys, gains=None, max_step=0.05):
     """
     g = _as_fotf(sys)
     k = np.empty(0) if gains is None else _vector(gains, "gains")
-    d = _core.fotf_root_locus(g._c, k, float(max_step))
-    lam = int(d["lambda"])
+    r = _core.fotf_root_locus(g._c, k, float(max_step))
+    return RootLocusData(r.lambda_, np.asarray(r.gains), np.asarray(r.w), np.asarray(r.s),
+                         np.asarray(r.on_first_sheet).astype(bool), np.asarray(r.open_loop_poles_w),
+                         np.asarray(r.open_loop_zeros_w), np.asarray(r.open_loop_poles_s),
+                         np.asarray(r.open_loop_zeros_s), complex(r.asymptote_centroid_w),
+                         np.asarray(r.asymptote_angles_w), np.asarray(r.asymptote_angles_s))
 
-    def sheet(w):
-        w = np.asarray(w)
-        on = np.abs(np.angle(w)) < np.pi / lam * (1 + 1e-12)
-        return w[on] ** lam
 
-    return RootLocusData(lam, np.asarray(d["gains"]), np.asarray(d["w"]), np.asarray(d["s"]),
-                         np.asarray(d["on_first_sheet"]).astype(bool), np.asarray(d["poles_w"]),
-                         np.asarray(d["zeros_w"]), sheet(d["poles_w"]), sheet(d["zeros_w"]),
-                         complex(d["asymptote_centroid_w"]), np.asarray(d["asymptote_angles_w"]),
-                         np.asarray(d["asymptote_angles_s"]))
+def first_sheet_roots(coefficients, exponents, max_degree=None):
+    """Roots of ``sum_j coefficients[j] * s**exponents[j]`` on the first Riemann sheet.
+
+    One sheet convention for the whole library: ``-pi < arg s <= pi`` (principal powers); for
+    commensurate orders ``w = s**(1/lambda_)`` and a root w counts iff
+    ``-pi/lambda_ < arg w <= pi/lambda_``; a root on the cut (negative real s) is counted once,
+    s = 0 (no constant term) is reported as a root.
+
+    Parameters
+    ----------
+    coefficients, exponents : array_like
+        The terms (exponents >= 0).
+    max_degree : int, optional
+        Fractional degrees above it use the search instead of the companion matrix
+        (default ``fracpp._core.COMPANION_MAX_DEGREE``).
+
+    Returns
+    -------
+    fracpp._core.FirstSheetRoots
+        ``method`` (``RootMethod.companion`` or ``RootMethod.search``), ``lambda_``, ``w``,
+        ``s``, ``on_sheet``, ``on_cut``, ``error`` (relative residuals), ``max_error``,
+        ``message``; ``first_sheet()`` gives the first-sheet roots.
+
+    Examples
+    --------
+    >>> fracpp.first_sheet_roots([1, 1], [1.5, 0]).first_sheet()   # e^{+-2 i pi/3}
+    """
+    c, e = _vector(coefficients, "coefficients"), _vector(exponents, "exponents")
+    deg = _core.COMPANION_MAX_DEGREE if max_degree is None else int(max_degree)
+    return _core.first_sheet_roots(c, e, max_degree=deg)

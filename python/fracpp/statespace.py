@@ -141,13 +141,12 @@ class FoStateSpace:
         return np.linalg.eigvals(self.A)
 
     def poles(self):
-        """First-sheet poles in s: ``s = lambda^(1/alpha)`` for eigenvalues with
-        ``|arg lambda| <= alpha pi`` (the others have no s-plane image on the principal sheet)."""
-        lam = self.eigenvalues()
-        ang = np.angle(lam)
-        keep = (np.abs(ang) <= self.alpha * np.pi * (1 + 1e-14)) | (lam == 0)
-        lam = lam[keep]
-        return np.abs(lam) ** (1.0 / self.alpha) * np.exp(1j * np.angle(lam) / self.alpha)
+        """First-sheet poles in s: every solution of ``s**alpha = lambda`` (principal power,
+        ``-pi < arg s <= pi``) for each eigenvalue lambda of A, the library's one sheet convention
+        (``fracpp.first_sheet_roots``). For alpha <= 1 an eigenvalue has at most one (none when
+        ``|arg lambda| > alpha pi``); for alpha > 1 it can have two."""
+        lam = np.ascontiguousarray(self.eigenvalues(), dtype=complex)
+        return np.asarray(_core.sheet_preimages(lam, float(self.alpha)))
 
     def stability_margin(self):
         """``min |arg lambda| - alpha pi / 2`` in degrees (Matignon): > 0 means stable."""

@@ -186,10 +186,15 @@ def test_unstable_real_and_zero_eigenvalues():
 
 
 def test_poles_first_sheet():
-    # eigenvalues exp(+-0.6 i pi): for alpha = 1.5, s = exp(+-0.4 i pi); for alpha = 0.5 none
+    # eigenvalues exp(+-0.6 i pi): for alpha = 1.5, s^1.5 = exp(0.6 i pi) has two first-sheet
+    # solutions, s = exp(0.4 i pi) and exp(-(1.4/1.5) i pi) (1.5 arg s = 0.6 pi - 2 pi), and
+    # likewise for the conjugate; for alpha = 0.5 none
     sys = fracpp.ss(1.5, rot(0.6 * np.pi), [1.0, 0.0], [1.0, 0.0])
+    a = np.array([0.4, -1.4 / 1.5]) * np.pi
     np.testing.assert_allclose(np.sort_complex(sys.poles()),
-                               np.sort_complex(np.exp([0.4j * np.pi, -0.4j * np.pi])), atol=1e-12)
+                               np.sort_complex(np.exp(1j * np.concatenate([a, -a]))), atol=1e-12)
+    for s in sys.poles():
+        assert min(abs(s ** 1.5 - np.exp(0.6j * np.pi)), abs(s ** 1.5 - np.exp(-0.6j * np.pi))) < 1e-12
     assert fracpp.ss(0.5, rot(0.6 * np.pi), [1.0, 0.0], [1.0, 0.0]).poles().size == 0
     np.testing.assert_allclose(fracpp.ss(0.5, [[-4.0]], [1.0], [1.0]).poles(), [], atol=0)
     np.testing.assert_allclose(fracpp.ss(0.5, [[4.0]], [1.0], [1.0]).poles(), [16.0], rtol=1e-14)

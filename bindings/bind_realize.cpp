@@ -12,6 +12,7 @@
 #include "bind.hpp"
 #include "fracpp/lti/element_filter.hpp"
 #include "fracpp/common/validate.hpp"
+#include "fracpp/mimo/decoupler.hpp"
 #include "fracpp/mimo/decoupler_filter.hpp"
 
 namespace py = pybind11;
@@ -138,6 +139,21 @@ void bind_realize(py::module_& m) {
            py::arg("omega_h") = py::none(), py::arg("order") = 5, py::arg("method") = FractionalApprox::oustaloup,
            py::arg("delay_order") = 3, py::arg("points") = 200, py::arg("lower") = py::none(),
            py::arg("upper") = py::none())
+      .def_static(
+          "from_design",
+          [](const mimo::Decoupler& design, double dt, double omega_b, std::optional<double> omega_h, int order,
+             FractionalApprox method, int delay_order, int points, std::optional<Eigen::VectorXd> lower,
+             std::optional<Eigen::VectorXd> upper) {
+            mimo::DecouplerFilterOptions o;
+            o.element = make_options(dt, omega_b, omega_h, order, method, delay_order, points);
+            if (lower) o.lower = *lower;
+            if (upper) o.upper = *upper;
+            return mimo::DecouplerFilter::from_design(design, dt, o);
+          },
+          py::arg("design"), py::arg("dt"), py::arg("omega_b") = 1e-3, py::arg("omega_h") = py::none(),
+          py::arg("order") = 5, py::arg("method") = FractionalApprox::oustaloup, py::arg("delay_order") = 3,
+          py::arg("points") = 200, py::arg("lower") = py::none(), py::arg("upper") = py::none(),
+          "The block of a designed decoupler (mimo::DecouplerFilter::from_design).")
       .def_property_readonly("structure", &mimo::DecouplerFilter::structure)
       .def_property_readonly("size", &mimo::DecouplerFilter::size)
       .def_property_readonly("dt", &mimo::DecouplerFilter::dt)

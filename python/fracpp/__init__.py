@@ -4,6 +4,7 @@ A C++17 engine (``fracpp._core``, private) under a Python API shaped like python
 """
 from . import _core
 from ._core import nlopt_version, sundials_version
+from ._base import LTI
 from . import special, calculus, approx, solvers, stepper, lti, timeresp, mimo, statespace
 from . import identify, lab
 from .special import *  # noqa: F401,F403
@@ -18,7 +19,7 @@ from .statespace import *  # noqa: F401,F403
 
 __version__ = _core.version()
 
-__all__ = (["__version__", "nlopt_version", "sundials_version"]
+__all__ = (["__version__", "LTI", "nlopt_version", "sundials_version"]
            + special.__all__ + calculus.__all__ + approx.__all__ + solvers.__all__
            + stepper.__all__ + lti.__all__ + timeresp.__all__ + mimo.__all__
            + statespace.__all__)

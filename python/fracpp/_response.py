@@ -5,7 +5,46 @@ Used by :mod:`fracpp.timeresp` (transfer functions and matrices) and :mod:`fracp
 """
 import numpy as np
 
+from . import _core
+
 __all__ = ["TimeResponse", "StateSpaceResponse"]
+
+METHODS = ("auto", "nilt", "dehoog", "solver", "rational")
+
+
+def response_method(method):
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    return method
+
+
+def time_vector(timepts):
+    """Times as a float array (a scalar is a final time: 1001 points from 0); the values are
+    validated in C++."""
+    t = np.asarray(timepts, dtype=float)
+    if t.ndim == 0:
+        return _core.default_times(float(t))
+    if t.ndim != 1:
+        raise ValueError(f"timepts must be 1-D, got shape {t.shape}")
+    return t
+
+
+def _shape(y, r, mimo):
+    """A C++ result's (traces, ntimes) array in the Python layout."""
+    if y is None:
+        return None
+    if not mimo:
+        return y.reshape(-1)
+    if r.kind == _core.ResponseKind.forced:
+        return y
+    return y.reshape(r.noutputs, r.ninputs, -1)
+
+
+def from_core(r, t, mimo, title, inputs=None):
+    """The TimeResponse of a C++ response ``r`` (SISO outputs 1-D; MIMO step and impulse
+    (noutputs, ninputs, ntimes), forced (noutputs, ntimes))."""
+    return TimeResponse(t, _shape(r.outputs, r, mimo), inputs, r.success, r.message,
+                        _shape(r.error_estimate, r, mimo), r.method, title)
 
 
 class TimeResponse:

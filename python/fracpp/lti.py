@@ -28,6 +28,8 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _core
+from ._base import LTI
+from ._validate import vector
 from .approx import FrequencyResponse
 
 __all__ = [
@@ -37,16 +39,6 @@ __all__ = [
 ]
 
 
-def _vector(x, name):
-    try:
-        a = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be an array of real numbers, got {x!r}") from None
-    if a.ndim == 0:
-        a = a.reshape(1)
-    if a.ndim != 1:
-        raise ValueError(f"{name} must be 1-D, got shape {a.shape}")
-    return np.ascontiguousarray(a)
 
 
 class StabilityResult(NamedTuple):
@@ -119,8 +111,9 @@ class RootLocusData(NamedTuple):
     asymptote_angles_s: np.ndarray
 
 
-class _Evaluable:
-    """What Fotf and FotfSum share over their C++ object ``_c``: evaluation and the delay."""
+class _Evaluable(LTI):
+    """What Fotf and FotfSum share over their C++ object ``_c``: evaluation and the delay (one
+    input, one output, ``G[0, 0] is G``: from :class:`LTI`)."""
 
     def __call__(self, s):
         """G(s) at complex points (principal branch, delay included); same shape as ``s``."""
@@ -158,8 +151,8 @@ class Fotf(_Evaluable):
         if isinstance(num_coeffs, _core.Fotf):
             self._c = num_coeffs
             return
-        self._c = _core.Fotf(_vector(num_coeffs, "num_coeffs"), _vector(num_exponents, "num_exponents"),
-                             _vector(den_coeffs, "den_coeffs"), _vector(den_exponents, "den_exponents"),
+        self._c = _core.Fotf(vector(num_coeffs, "num_coeffs"), vector(num_exponents, "num_exponents"),
+                             vector(den_coeffs, "den_coeffs"), vector(den_exponents, "den_exponents"),
                              float(delay))
 
     @classmethod
@@ -193,14 +186,6 @@ class Fotf(_Evaluable):
         return self._c.is_strictly_proper()
 
     # --- properties ---------------------------------------------------------------------------------
-    @property
-    def ninputs(self):
-        return 1
-
-    @property
-    def noutputs(self):
-        return 1
-
     def relative_order(self):
         """``alpha_max - beta_max``: |G(jw)| falls 20*order dB per decade at high frequency."""
         return self._c.relative_order()
@@ -430,7 +415,7 @@ def tf(*args, delay=None):
     elif len(args) == 1 and isinstance(args[0], numbers.Real):
         g = Fotf._wrap(_core.Fotf.constant(float(args[0])))
     elif len(args) == 2:
-        num, den = (_vector(a, n) for a, n in zip(args, ("num", "den")))
+        num, den = (vector(a, n) for a, n in zip(args, ("num", "den")))
         if num.size == 0 or den.size == 0:
             raise ValueError("num and den must not be empty")
         g = Fotf(num, np.arange(num.size - 1, -1, -1.0), den, np.arange(den.size - 1, -1, -1.0))
@@ -496,7 +481,7 @@ def frequency_response(sys, omega):
     phase (radians) is unwrapped: arg N(jw) - arg D(jw), each continued from its low-frequency
     asymptote, minus ``delay * omega`` exactly.
     """
-    w = _vector(omega, "omega")
+    w = vector(omega, "omega")
     if isinstance(sys, FotfSum):
         mag, phase = _core.fotf_sum_frequency_response(sys._c, w)
         return FrequencyResponse(np.asarray(mag), np.asarray(phase), w)
@@ -597,7 +582,7 @@ def root_locus_data(sys, gains=None, max_step=0.05):
     RootLocusData
     """
     g = _as_fotf(sys)
-    k = np.empty(0) if gains is None else _vector(gains, "gains")
+    k = np.empty(0) if gains is None else vector(gains, "gains")
     r = _core.fotf_root_locus(g._c, k, float(max_step))
     return RootLocusData(r.lambda_, np.asarray(r.gains), np.asarray(r.w), np.asarray(r.s),
                          np.asarray(r.on_first_sheet).astype(bool), np.asarray(r.open_loop_poles_w),
@@ -633,6 +618,6 @@ def first_sheet_roots(coefficients, exponents, max_degree=None):
     --------
     >>> fracpp.first_sheet_roots([1, 1], [1.5, 0]).first_sheet()   # e^{+-2 i pi/3}
     """
-    c, e = _vector(coefficients, "coefficients"), _vector(exponents, "exponents")
+    c, e = vector(coefficients, "coefficients"), vector(exponents, "exponents")
     deg = _core.COMPANION_MAX_DEGREE if max_degree is None else int(max_degree)
     return _core.first_sheet_roots(c, e, max_degree=deg)

@@ -22,7 +22,9 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _core
-from .approx import FrequencyResponse, SosFilter, Zpk, oustaloup
+from ._base import LTI
+from ._response import from_core, response_method, time_vector
+from .approx import FrequencyResponse, SosFilter, Zpk
 from .lti import Fotf, FotfSum, tf
 
 __all__ = ["TfMatrix", "tf_matrix", "rga", "rga_pairing", "RgaPairing", "decoupler", "Decoupler",
@@ -54,7 +56,7 @@ def _names(names, n, what):
     return names
 
 
-class TfMatrix:
+class TfMatrix(LTI):
     """Matrix of SISO transfer functions ``P[i, j]`` from input j to output i.
 
     Parameters
@@ -166,12 +168,13 @@ class TfMatrix:
         mag, phase = self._c.frequency_response(w)
         return FrequencyResponse(mag, phase, w)
 
-    def step_response(self, timepts, **kwargs):
-        """Step responses ``(noutputs, ninputs, ntimes)``: :func:`fracpp.step_response` of this
-        matrix (a :class:`~fracpp.FotfSum` element is responded to term by term there)."""
-        from . import timeresp
-
-        return timeresp.step_response(self, timepts, **kwargs)
+    def step_response(self, timepts, method="auto", nodes=0, tol=1e-8):
+        """Step responses ``(noutputs, ninputs, ntimes)``, as :func:`fracpp.step_response` of this
+        matrix: one C++ call for all elements (a :class:`~fracpp.FotfSum` element term by term)."""
+        t = time_vector(timepts)
+        elements = [g for row in self._c.rows for g in row]
+        r = _core.step_response(elements, self.noutputs, self.ninputs, t, response_method(method), nodes, tol)
+        return from_core(r, t, True, "step response")
 
     def dcgain(self):
         """Matrix of DC gains ``lim_{s->0+} P_ij(s)`` (delays do not change them)."""
@@ -518,6 +521,10 @@ def _core_element(x, where):
     raise ValueError(f"{where} must be a Fotf, a string or a number, got {type(x).__name__}")
 
 
+def _limits(x, n):
+    return None if x is None else np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=float), (n,)))
+
+
 class DecouplerFilter:
     """A whole n x n decoupler as one real-time discrete block for sampling time ``dt``.
 
@@ -556,54 +563,35 @@ class DecouplerFilter:
 
     def __init__(self, decoupler, dt, structure=None, omega_b=1e-3, omega_h=None, order=5, points=200,
                  approximation="oustaloup", delay_order=3, lower=None, upper=None):
-        if hasattr(decoupler, "method") and hasattr(decoupler, "D"):
+        options = dict(omega_b=float(omega_b), omega_h=None if omega_h is None else float(omega_h),
+                       order=int(order), method=_approximation(approximation), delay_order=int(delay_order),
+                       points=int(points))
+        if isinstance(decoupler, Decoupler):
             if structure is not None:
                 raise ValueError("structure is given by the Decoupler itself; pass it only with a 2-D list")
-            if decoupler.method == "inverted":
-                if not getattr(decoupler, "exact", True):
-                    raise ValueError(
-                        "the inverted decoupler of this process is non-causal (L12 < L11 or L21 < L22): its feedback "
-                        "elements -P12/P11 and -P21/P22 would need negative delays, and artificial delays inside the "
-                        "feedback loop (figure 4.4) do not decouple (P D keeps large off-diagonal terms); realize "
-                        "decoupler(P, method='simplified'), whose eq. 4.20 delays decouple exactly")
-                n = decoupler.direct.noutputs
-                direct = [[decoupler.direct[i, j] for j in range(n)] for i in range(n)]
-                feedback = [[decoupler.feedback[i, j] for j in range(n)] for i in range(n)]
-                structure = "inverted"
-            else:
-                if decoupler.D is None:
-                    raise ValueError(f"the {decoupler.method} decoupler has no realizable D: "
-                                     f"{getattr(decoupler, 'message', '')}")
-                n = decoupler.D.noutputs
-                direct = [[decoupler.D[i, j] for j in range(n)] for i in range(n)]
-                feedback = None
-                structure = "series"
+            designed = decoupler.direct if decoupler.method == "inverted" else decoupler.D
+            n = 0 if designed is None else designed.noutputs  # a refused design raises before n matters
+            self._impl = _core.DecouplerFilter.from_design(decoupler._c, float(dt), lower=_limits(lower, n),
+                                                           upper=_limits(upper, n), **options)
+            return
+        rows = list(decoupler)
+        n = len(rows)
+        if n == 0 or any(len(row) != n for row in rows):
+            raise ValueError("the decoupler must be a square 2-D list (n x n elements)")
+        structure = "series" if structure is None else structure
+        if structure == "series":
+            direct, feedback = rows, None
+        elif structure == "inverted":
+            direct, feedback = [[1.0 if i == j else 0.0 for j in range(n)] for i in range(n)], rows
         else:
-            rows = list(decoupler)
-            n = len(rows)
-            if n == 0 or any(len(row) != n for row in rows):
-                raise ValueError("the decoupler must be a square 2-D list (n x n elements)")
-            structure = "series" if structure is None else structure
-            if structure == "series":
-                direct, feedback = rows, None
-            elif structure == "inverted":
-                direct, feedback = [[1.0 if i == j else 0.0 for j in range(n)] for i in range(n)], rows
-            else:
-                raise ValueError(f"structure must be 'series' or 'inverted', got {structure!r}")
+            raise ValueError(f"structure must be 'series' or 'inverted', got {structure!r}")
         name = "D" if structure == "series" else "Dd"
         cdirect = [_core_element(direct[i][j], f"{name}[{i},{j}]") for i in range(n) for j in range(n)]
         cfeedback = ([] if feedback is None else
                      [_core_element(feedback[i][j], f"F[{i},{j}]") for i in range(n) for j in range(n)])
-
-        def limits(x):
-            return None if x is None else np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=float), (n,)))
-
         self._impl = _core.DecouplerFilter(
             _core.DecouplerStructure.series if structure == "series" else _core.DecouplerStructure.inverted,
-            cdirect, cfeedback, float(dt), omega_b=float(omega_b),
-            omega_h=None if omega_h is None else float(omega_h), order=int(order),
-            method=_approximation(approximation), delay_order=int(delay_order), points=int(points),
-            lower=limits(lower), upper=limits(upper))
+            cdirect, cfeedback, float(dt), lower=_limits(lower, n), upper=_limits(upper, n), **options)
 
     @property
     def structure(self):

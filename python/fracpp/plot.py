@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .lti import FotfSum, _as_fotf, frequency_response, root_locus_data
+from .mimo import rga
 
 __all__ = ["bode_plot", "nyquist_plot", "nichols_plot", "root_locus_plot", "rga_plot"]
 
@@ -156,7 +157,6 @@ def root_locus_plot(sys, plane="s", gains=None, ax=None):
 def rga_plot(sys, omega=None, ax=None):
     """Magnitudes of the frequency-dependent RGA elements |lambda_ij(j omega)| (dissertation
     4.2.5, eq. 4.23) of a square :class:`~fracpp.TfMatrix` versus omega; returns the axes."""
-    from .mimo import rga
 
     w = np.logspace(-3, 2, 400) if omega is None else np.asarray(omega, dtype=float)
     lam = rga(sys, w)

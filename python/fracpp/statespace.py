@@ -9,10 +9,12 @@ with the Gramians of definitions 23-24.
 import numpy as np
 
 from . import _core
+from ._base import LTI
 from ._response import StateSpaceResponse, TimeResponse
-from .lti import Fotf
-from .solvers import linear_fode_exact, solve_linear_fode
 from ._validate import matrix
+from .lti import Fotf
+from .mimo import tf_matrix
+from .solvers import linear_fode_exact, solve_linear_fode
 
 __all__ = ["FoStateSpace", "StateSpaceResponse", "ss", "tf2ss", "ss2tf"]
 
@@ -27,7 +29,7 @@ def _alpha(alpha):
     return a
 
 
-class FoStateSpace:
+class FoStateSpace(LTI):
     """Commensurate pseudo state space ``D^alpha x = A x + B u``, ``y = C x + D u`` (Caputo).
 
     Build with :func:`ss`. Attributes ``A, B, C, D, alpha`` (so the model can be passed directly
@@ -114,8 +116,7 @@ class FoStateSpace:
 
         Entry (i, j) is ``[det(sigma I - A + B_j C_i) - det(sigma I - A)] / det(sigma I - A) + D_ij``
         (matrix determinant lemma), before cancelling common factors. SISO: a :class:`~fracpp.Fotf`;
-        MIMO: ``fracpp.tf_matrix(rows)`` when ``fracpp.mimo`` provides it, otherwise the nested list
-        ``rows[i][j]`` of Fotf.
+        MIMO: a :class:`~fracpp.TfMatrix`.
         """
         den = np.real(np.poly(self.A))
         n = self.nstates
@@ -138,10 +139,6 @@ class FoStateSpace:
             rows.append(row)
         if self.issiso():
             return rows[0][0]
-        try:
-            from .mimo import tf_matrix
-        except ImportError:
-            return rows
         return tf_matrix(rows)
 
     @classmethod

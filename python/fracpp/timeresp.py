@@ -23,25 +23,13 @@ import math
 import numpy as np
 
 from . import _core
-from ._response import TimeResponse
+from ._response import TimeResponse, from_core, response_method, time_vector
 from .statespace import FoStateSpace
 
 __all__ = ["TimeResponse", "step_response", "impulse_response", "forced_response",
            "inverse_response_metrics", "inverse_response_map", "plot_inverse_response_map"]
 
-_METHODS = ("auto", "nilt", "dehoog", "solver", "rational")
 _CORE_SISO = (_core.Fotf, _core.FotfSum)
-
-
-def _timepts(timepts):
-    """Times as a float array (a scalar is a final time: 1001 points from 0); the values are
-    validated in C++."""
-    t = np.asarray(timepts, dtype=float)
-    if t.ndim == 0:
-        return _core.default_times(float(t))
-    if t.ndim != 1:
-        raise ValueError(f"timepts must be 1-D, got shape {t.shape}")
-    return t
 
 
 def _is_mimo(sys):
@@ -64,26 +52,10 @@ def _core_siso(g):
     return None
 
 
-def _method(method):
-    if method not in _METHODS:
-        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
-    return method
 
 
-def _shape(y, r, mimo):
-    """A C++ result's (traces, ntimes) array in the Python layout."""
-    if y is None:
-        return None
-    if not mimo:
-        return y.reshape(-1)
-    if r.kind == _core.ResponseKind.forced:
-        return y
-    return y.reshape(r.noutputs, r.ninputs, -1)
 
 
-def _result(r, t, mimo, title, inputs=None):
-    return TimeResponse(t, _shape(r.outputs, r, mimo), inputs, r.success, r.message,
-                        _shape(r.error_estimate, r, mimo), r.method, title)
 
 
 def _check_proper_generic(sys, what):
@@ -209,7 +181,7 @@ def _response(sys, t, what, method, nodes, tol, u=None):
         else:
             fn = _core.step_response if what == "step" else _core.impulse_response
             r = fn(cores, sys.noutputs, sys.ninputs, t, method, nodes, tol)
-        return _result(r, t, mimo, title, None if what != "forced" else u if mimo else u[0])
+        return from_core(r, t, mimo, title, None if what != "forced" else u if mimo else u[0])
     # Some element only evaluates G(s): element by element, the callback ones in Python.
     _core.validate_times(t)
     if not mimo:
@@ -288,7 +260,7 @@ def step_response(sys, timepts, method="auto", nodes=0, tol=1e-8):
     """
     if isinstance(sys, FoStateSpace):
         return sys.step_response(_state_space_times(timepts), **_state_space_method(method))
-    return _response(sys, _timepts(timepts), "step", _method(method), nodes, tol)
+    return _response(sys, time_vector(timepts), "step", response_method(method), nodes, tol)
 
 
 def impulse_response(sys, timepts, method="auto", nodes=0, tol=1e-8):
@@ -302,7 +274,7 @@ def impulse_response(sys, timepts, method="auto", nodes=0, tol=1e-8):
     if isinstance(sys, FoStateSpace):
         # C (s^alpha I - A)^-1 B + D inverted as a transfer function (exact in s^alpha).
         sys = sys.to_tf()
-    return _response(sys, _timepts(timepts), "impulse", _method(method), nodes, tol)
+    return _response(sys, time_vector(timepts), "impulse", response_method(method), nodes, tol)
 
 
 def forced_response(sys, timepts, inputs, method="auto", nodes=0, tol=1e-8):
@@ -331,8 +303,8 @@ def forced_response(sys, timepts, inputs, method="auto", nodes=0, tol=1e-8):
     """
     if isinstance(sys, FoStateSpace):
         return sys.forced_response(_state_space_times(timepts), inputs, **_state_space_method(method))
-    t = _timepts(timepts)
-    method = _method(method)
+    t = time_vector(timepts)
+    method = response_method(method)
     u = np.asarray(inputs, dtype=float)
     ni = sys.ninputs if _is_mimo(sys) else 1
     u2 = u.reshape(1, -1) if u.ndim == 1 else u
@@ -388,7 +360,7 @@ def inverse_response_metrics(K, b, beta, a2, a1, alpha, t, settling_band=0.02):
         raise ValueError("K and a2 must be non-zero")
     if not (alpha > 0 and 0 <= beta < 2 * alpha):
         raise ValueError(f"orders must satisfy alpha > 0 and 0 <= beta < 2 alpha, got alpha={alpha}, beta={beta}")
-    t = _timepts(t)
+    t = time_vector(t)
     _core.validate_times(t)
     if np.any(np.diff(t) <= 0):
         raise ValueError("t must be strictly increasing")
@@ -432,7 +404,7 @@ def inverse_response_map(alphas, betas, K=1.0, b=1.0, a2=1.0, a1=1.0, t=None):
     betas = np.atleast_1d(np.asarray(betas, dtype=float))
     if alphas.size == 0 or betas.size == 0:
         raise ValueError("alphas and betas must not be empty")
-    t = np.linspace(0.0, 50.0, 1001) if t is None else _timepts(t)
+    t = np.linspace(0.0, 50.0, 1001) if t is None else time_vector(t)
     keys = ("undershoot", "overshoot", "rise_time", "settling_time")
     out = {k: np.full((alphas.size, betas.size), np.nan) for k in keys}
     for i, al in enumerate(alphas):

@@ -19,6 +19,8 @@ import numpy as np
 
 from ..lti import Fotf
 from ..mimo import TfMatrix, rga, rga_pairing
+from .fopdt import fopdt_from_relays
+from .relay import Relay, relay_experiment
 
 __all__ = ["identify_mimo", "MimoIdentification", "ElementIdentification", "relay_element",
            "relay_runs"]
@@ -135,7 +137,6 @@ def relay_runs(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None, u0=
 
     Returns ``(experiments, failure)``: the RelayResults run, and None or the failure message.
     """
-    from . import Relay, relay_experiment
 
     if not (math.isfinite(amplitude) and amplitude > 0):
         raise ValueError(f"amplitude must be > 0, got {amplitude}")
@@ -189,7 +190,6 @@ def relay_element(source, amplitude=1.0, bias=None, hysteresis=0.0, alpha=None, 
     -------
     ElementIdentification (``output``/``input`` set by the caller)
     """
-    from . import fopdt_from_relays
 
     experiments, failure = relay_runs(source, amplitude, bias, hysteresis, alpha, u0,
                                       precondition, sign, **options)

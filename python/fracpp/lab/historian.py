@@ -25,6 +25,8 @@ import time
 
 import numpy as np
 
+from .. import _core
+
 __all__ = ["Historian", "load_run", "COLUMNS", "METADATA_PREFIX"]
 
 METADATA_PREFIX = "# fracpp-lab "
@@ -88,10 +90,9 @@ class Historian:
             self._parquet_modules()  # fail now, not after the run
         self.folder = pathlib.Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
-        from .. import __version__
 
         start = datetime.datetime.now(datetime.timezone.utc)
-        meta = {"fracpp": __version__, "start_utc": start.isoformat(timespec="milliseconds")}
+        meta = {"fracpp": _core.version(), "start_utc": start.isoformat(timespec="milliseconds")}
         meta.update(_jsonable(dict(metadata or {})))
         self.metadata = meta
         stem = f"{_slug(name)}-{start.strftime('%Y%m%dT%H%M%S')}"

@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..identify import fit_fopdt, fopdt_from_relays
+from ..identify.mimo import relay_runs
 from .experiments import ambient_check
 from .report import Report
 
@@ -51,7 +53,6 @@ def _fit_step(source, ys, times, t_start, u0):
     """FOPDT fit (:func:`fracpp.identify.fit_fopdt`) of the step from rest to ``u0``: the output
     deviations ``ys`` at the source's sample times (device clock, resampled onto the nominal
     grid) or, without them, at ``k dt``. Returns the FitResult, per PWM count."""
-    from ..identify import fit_fopdt
 
     n = len(ys)
     dt = float(source.dt)
@@ -84,8 +85,6 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     plant. The FO-integrator relay's alpha = 1.2 puts its point at about a third of the first
     relay's frequency.
     """
-    from ..identify import fopdt_from_relays
-    from ..identify.mimo import relay_runs
 
     n0 = max(int(round(baseline / source.dt)), 2)
     y0 = float(np.mean([source.step(0.0) for _ in range(n0)]))

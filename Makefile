@@ -57,8 +57,9 @@ build/firmware/.built: $(VENV)/.system-deps scripts/build-firmware.sh $(FIRMWARE
 firmware: build/firmware/.built
 
 # pytest exits 5 when it collected no test: that is a failure here, like any non-zero code.
-test-py: setup
-	$(VPY) -m pytest -q -p no:cacheprovider
+# tests/py/test_consumer.py checks the output of the C++ consumer built by test-cpp.
+test-py: setup $(CPP_BUILD)/.built
+	FRACPP_CONSUMER=$(abspath $(EXAMPLE_BUILD)/fracpp_consumer) $(VPY) -m pytest -q -p no:cacheprovider
 
 test: firmware test-cpp test-py
 

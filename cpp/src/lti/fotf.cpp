@@ -79,10 +79,47 @@ FoPolynomial poly_add(const FoPolynomial& a, const FoPolynomial& b, double sign_
 }
 
 // s^a on the principal branch; 0^a = 0 for a > 0 and 1 for a = 0.
+// Whole exponents up to this size are raised by repeated squaring (exact to rounding and several
+// times faster than exp(a log s), the integer-order case of every python-control user).
+constexpr double kMaxWholePower = 64.0;
+
+template <class T>
+T whole_power(T x, unsigned n) {
+  T result = 1.0;
+  while (n != 0) {
+    if (n & 1u) result *= x;
+    x *= x;
+    n >>= 1u;
+  }
+  return result;
+}
+
+bool is_whole_power(double a) { return a == std::floor(a) && std::abs(a) <= kMaxWholePower; }
+
 cd spow(cd s, double a) {
   if (a == 0.0) return 1.0;
   if (s == cd(0.0, 0.0)) return a > 0 ? cd(0.0, 0.0) : cd(std::numeric_limits<double>::infinity(), 0.0);
+  if (is_whole_power(a)) {
+    const cd m = whole_power(s, static_cast<unsigned>(std::abs(a)));
+    return a > 0 ? m : 1.0 / m;
+  }
   return std::exp(a * std::log(s));
+}
+
+// (jw)^a = w^a e^{j a pi/2}, w > 0; the phasor of a whole power is exactly 1, j, -1 or -j.
+cd jw_power(double w, double a) {
+  if (a == 0.0) return 1.0;
+  if (is_whole_power(a)) {
+    const auto n = static_cast<long>(a);
+    const double m = a > 0 ? whole_power(w, static_cast<unsigned>(n)) : 1.0 / whole_power(w, static_cast<unsigned>(-n));
+    switch (((n % 4) + 4) % 4) {
+      case 0: return {m, 0.0};
+      case 1: return {0.0, m};
+      case 2: return {-m, 0.0};
+      default: return {0.0, -m};
+    }
+  }
+  return std::pow(w, a) * cd(std::cos(a * kPi / 2), std::sin(a * kPi / 2));
 }
 
 cd poly_eval(const FoPolynomial& p, cd s) {
@@ -94,11 +131,7 @@ cd poly_eval(const FoPolynomial& p, cd s) {
 // p(jw) with (jw)^a = w^a e^{j a pi/2} written out (exact on the axis).
 cd poly_eval_jw(const FoPolynomial& p, double w) {
   cd sum = 0.0;
-  for (Eigen::Index i = 0; i < p.coefficients.size(); ++i) {
-    const double a = p.exponents(i);
-    const double m = a == 0.0 ? 1.0 : std::pow(w, a);
-    sum += p.coefficients(i) * m * cd(std::cos(a * kPi / 2), std::sin(a * kPi / 2));
-  }
+  for (Eigen::Index i = 0; i < p.coefficients.size(); ++i) sum += p.coefficients(i) * jw_power(w, p.exponents(i));
   return sum;
 }
 
@@ -540,8 +573,10 @@ Fotf parallel(const Fotf& a, const Fotf& b) { return a + b; }
 
 namespace {
 // Continuation of arg p(jw) between w0 and w1 (w1 > w0 > 0) starting from phase phi0 at w0.
-double continue_phase(const FoPolynomial& p, double w0, double phi0, double w1, int depth = 0) {
+// `value`, when given, receives p(j w1).
+double continue_phase(const FoPolynomial& p, double w0, double phi0, double w1, int depth = 0, cd* value = nullptr) {
   const cd v1 = poly_eval_jw(p, w1);
+  if (value != nullptr) *value = v1;
   double phi1 = std::arg(v1);
   phi1 += 2 * kPi * std::round((phi0 - phi1) / (2 * kPi));
   if (std::abs(phi1 - phi0) <= kPi / 8 || depth > 40) return phi1;
@@ -575,14 +610,20 @@ double high_dominance(const FoPolynomial& p, double factor) {
   return std::min(w, 1e100);
 }
 
-Eigen::VectorXd polynomial_phase(const FoPolynomial& p, const Eigen::Ref<const Eigen::VectorXd>& omega) {
+namespace {
+// polynomial_phase, also storing p(j omega_k) in values(k) (the values the continuation computes
+// anyway; 0 at omega = 0 is not stored).
+Eigen::VectorXd phase_and_values(const FoPolynomial& p, const Eigen::Ref<const Eigen::VectorXd>& omega,
+                                 Eigen::VectorXcd* values) {
   const Eigen::Index n = p.coefficients.size();
   const double e0 = p.exponents(n - 1), c0 = p.coefficients(n - 1);
   const double anchor_phase = (c0 < 0 ? kPi : 0.0) + e0 * kPi / 2;
   Eigen::VectorXd out(omega.size());
   std::vector<Eigen::Index> order(static_cast<std::size_t>(omega.size()));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
-  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return omega(a) < omega(b); });
+  if (!std::is_sorted(omega.data(), omega.data() + omega.size())) {  // a frequency grid usually is
+    std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return omega(a) < omega(b); });
+  }
   // Start where the lowest term dominates by 100x: there |arg p - anchor| < 0.01, so the branch is known.
   double w = std::min(low_dominance(p, 100.0), 1.0);
   double phi = std::arg(poly_eval_jw(p, w));
@@ -596,20 +637,30 @@ Eigen::VectorXd polynomial_phase(const FoPolynomial& p, const Eigen::Ref<const E
     if (wk < w) {  // below the anchor frequency: continue downwards from the anchor side
       double phi_down = anchor_phase;
       const cd v = poly_eval_jw(p, wk);
+      if (values != nullptr) (*values)(k) = v;
       double ph = std::arg(v);
       ph += 2 * kPi * std::round((phi_down - ph) / (2 * kPi));
       out(k) = ph;
       continue;
     }
     // Log steps of at most 0.05 decade so fast phase changes between grid points are followed.
+    cd v = 0.0;
+    bool have_value = false;
     while (w < wk) {
       const double next = std::min(wk, w * 1.122);
-      phi = continue_phase(p, w, phi, next);
+      phi = continue_phase(p, w, phi, next, 0, &v);
+      have_value = next == wk;
       w = next;
     }
+    if (values != nullptr) (*values)(k) = have_value ? v : poly_eval_jw(p, wk);
     out(k) = phi;
   }
   return out;
+}
+}  // namespace
+
+Eigen::VectorXd polynomial_phase(const FoPolynomial& p, const Eigen::Ref<const Eigen::VectorXd>& omega) {
+  return phase_and_values(p, omega, nullptr);
 }
 
 FoFrequencyResponse frequency_response(const Fotf& G, const Eigen::Ref<const Eigen::VectorXd>& omega) {
@@ -625,10 +676,11 @@ FoFrequencyResponse frequency_response(const Fotf& G, const Eigen::Ref<const Eig
     r.phase = Eigen::VectorXd::Zero(omega.size());
     return r;
   }
-  const Eigen::VectorXd pn = polynomial_phase(num, omega), pd = polynomial_phase(den, omega);
+  Eigen::VectorXcd vn(omega.size()), vd(omega.size());
+  const Eigen::VectorXd pn = phase_and_values(num, omega, &vn), pd = phase_and_values(den, omega, &vd);
   r.phase = pn - pd - G.delay() * omega;
   for (Eigen::Index i = 0; i < omega.size(); ++i) {
-    r.magnitude(i) = omega(i) == 0.0 ? std::abs(G.dc_gain()) : std::abs(poly_eval_jw(num, omega(i)) / poly_eval_jw(den, omega(i)));
+    r.magnitude(i) = omega(i) == 0.0 ? std::abs(G.dc_gain()) : std::abs(vn(i) / vd(i));
   }
   return r;
 }

@@ -9,7 +9,7 @@ CPP_BUILD := build/cpp
 CPP_PREFIX := build/cpp-install
 EXAMPLE_BUILD := build/example
 
-SOURCES := $(shell find cpp bindings python cmake examples -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.py' -o -name '*.txt' -o -name '*.in' -o -name '*.cmake' \) 2>/dev/null) CMakeLists.txt pyproject.toml
+SOURCES := $(shell find cpp bindings python cmake examples -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.py' -o -name '*.pyi' -o -name 'py.typed' -o -name '*.txt' -o -name '*.in' -o -name '*.cmake' \) 2>/dev/null) CMakeLists.txt pyproject.toml
 CPP_TEST_SOURCES := $(wildcard tests/cpp/*.cpp tests/cpp/CMakeLists.txt)
 
 .PHONY: all setup demo test test-cpp test-py firmware bench clean

@@ -19,22 +19,23 @@ InverseLaplaceMethod parse_method(const std::string& m) {
   throw std::invalid_argument("method must be 'talbot' or 'dehoog', got '" + m + "'");
 }
 
-py::dict to_dict(const InverseLaplaceResult& r) {
-  py::dict d;
-  d["t"] = r.t;
-  d["f"] = r.f;
-  d["error_estimate"] = r.error_estimate;
-  d["success"] = r.success;
-  d["message"] = r.message;
-  d["method"] = r.method == InverseLaplaceMethod::talbot ? "talbot" : "dehoog";
-  d["nodes"] = r.nodes;
-  d["poles"] = r.poles;
-  return d;
-}
-
 }  // namespace
 
 void bind_laplace(py::module_& m) {
+  py::enum_<InverseLaplaceMethod>(m, "InverseLaplaceMethod")
+      .value("talbot", InverseLaplaceMethod::talbot)
+      .value("dehoog", InverseLaplaceMethod::dehoog);
+  py::class_<InverseLaplaceResult>(m, "InverseLaplaceResult",
+                                   "Samples f(t) of an inverse Laplace transform with per-sample error estimates; "
+                                   "poles: those whose principal parts were subtracted (talbot).")
+      .def_readonly("t", &InverseLaplaceResult::t)
+      .def_readonly("f", &InverseLaplaceResult::f)
+      .def_readonly("error_estimate", &InverseLaplaceResult::error_estimate)
+      .def_readonly("success", &InverseLaplaceResult::success)
+      .def_readonly("message", &InverseLaplaceResult::message)
+      .def_readonly("method", &InverseLaplaceResult::method)
+      .def_readonly("nodes", &InverseLaplaceResult::nodes)
+      .def_readonly("poles", &InverseLaplaceResult::poles);
   m.def(
       "invert_laplace_fo",
       [](const Eigen::VectorXd& num_coef, const Eigen::VectorXd& num_exp, const Eigen::VectorXd& den_coef,
@@ -50,12 +51,12 @@ void bind_laplace(py::module_& m) {
           py::gil_scoped_release release;
           r = invert_laplace(F, t, parse_method(method), o);
         }
-        return to_dict(r);
+        return r;
       },
       py::arg("num_coef"), py::arg("num_exp"), py::arg("den_coef"), py::arg("den_exp"), py::arg("s_power"),
       py::arg("t"), py::arg("method") = "talbot", py::arg("nodes") = 0, py::arg("abscissa") = 0.0,
       py::arg("tol") = 1e-8,
-      "Inverse Laplace transform of sum b s^beta / (s^k sum a s^alpha) at t >= 0; returns a dict.");
+      "Inverse Laplace transform of sum b s^beta / (s^k sum a s^alpha) at t >= 0.");
   m.def(
       "talbot_contour",
       [](const Eigen::VectorXd& t, int nodes, double mu_scale) {

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DiscreteTf', 'ElementFilter', 'FirFilter', 'FirstSheetRoots', 'FoRoots', 'FodeResult', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'LimitCycle', 'LinearFodeResult', 'MultitermResult', 'NonlinearGains', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeltierClient', 'PeltierCrcError', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'SosFilter', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'TfMatrix', 'TimeResponse', 'Zpk', 'aic', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'encode_frame', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fopdt_from_points', 'fopdt_response', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'nlopt_version', 'order_indices', 'oustaloup', 'parameter_names', 'physical_violation', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simplified_decoupler', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
+__all__: list[str] = ['COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DiscreteTf', 'ElementFilter', 'FirFilter', 'FirstSheetRoots', 'FoRoots', 'FodeResult', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'MultitermResult', 'NonlinearGains', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeltierClient', 'PeltierCrcError', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'SosFilter', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'TfMatrix', 'TimeResponse', 'Zpk', 'aic', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'encode_frame', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fopdt_from_points', 'fopdt_response', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'nlopt_version', 'order_indices', 'oustaloup', 'parameter_names', 'physical_violation', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simplified_decoupler', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
 class PeltierError(RuntimeError):
     """
     Base of the Peltier host errors (link, protocol, device).
@@ -618,6 +618,79 @@ class RootLocus:
         ...
     @property
     def w(self) -> typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, n]"]:
+        ...
+class InverseLaplaceMethod:
+    """
+    Members:
+    
+      talbot
+    
+      dehoog
+    """
+    __members__: typing.ClassVar[dict[str, InverseLaplaceMethod]]
+    dehoog: typing.ClassVar[InverseLaplaceMethod]
+    talbot: typing.ClassVar[InverseLaplaceMethod]
+    @typing.overload
+    def __eq__(self, other: InverseLaplaceMethod) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: InverseLaplaceMethod) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class InverseLaplaceResult:
+    """
+    Samples f(t) of an inverse Laplace transform with per-sample error estimates; poles: those whose principal parts were subtracted (talbot).
+    """
+    @property
+    def error_estimate(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def f(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def method(self) -> InverseLaplaceMethod:
+        ...
+    @property
+    def nodes(self) -> int:
+        ...
+    @property
+    def poles(self) -> typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]:
+        ...
+    @property
+    def success(self) -> bool:
+        ...
+    @property
+    def t(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
 class TfMatrix:
     """
@@ -1639,9 +1712,9 @@ def impulse_response(elements: collections.abc.Sequence, noutputs: typing.Suppor
     """
     Impulse responses of a matrix of row-major elements.
     """
-def invert_laplace_fo(num_coef: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], num_exp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], den_coef: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], den_exp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], s_power: typing.SupportsInt | typing.SupportsIndex, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], method: str = 'talbot', nodes: typing.SupportsInt | typing.SupportsIndex = 0, abscissa: typing.SupportsFloat | typing.SupportsIndex = 0.0, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-08) -> dict:
+def invert_laplace_fo(num_coef: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], num_exp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], den_coef: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], den_exp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], s_power: typing.SupportsInt | typing.SupportsIndex, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], method: str = 'talbot', nodes: typing.SupportsInt | typing.SupportsIndex = 0, abscissa: typing.SupportsFloat | typing.SupportsIndex = 0.0, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-08) -> InverseLaplaceResult:
     """
-    Inverse Laplace transform of sum b s^beta / (s^k sum a s^alpha) at t >= 0; returns a dict.
+    Inverse Laplace transform of sum b s^beta / (s^k sum a s^alpha) at t >= 0.
     """
 def irid(alpha: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, order: typing.SupportsInt | typing.SupportsIndex, samples: typing.SupportsInt | typing.SupportsIndex = 1000) -> DiscreteTf:
     ...

@@ -366,8 +366,8 @@ def inverse_response_metrics(K, b, beta, a2, a1, alpha, t, settling_band=0.02):
         raise ValueError("t must be strictly increasing")
     r = _core.invert_laplace_fo(np.array([-K * b, K]), np.array([beta, 0.0]), np.array([a2, a1, 1.0]),
                                 np.array([2 * alpha, alpha, 0.0]), 1, t, "talbot", 0, 0.0, 1e-8)
-    y = r["f"]
-    stable = bool(np.all(np.real(r["poles"]) < 0))
+    y = np.array(r.f)
+    stable = bool(np.all(np.real(r.poles) < 0))
     out = {"time": t, "outputs": y, "stable": stable}
     if not stable:
         out.update(undershoot=np.nan, overshoot=np.nan, rise_time=np.nan, settling_time=np.nan,

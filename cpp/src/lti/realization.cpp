@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "fracpp/common/validate.hpp"
 #include "fracpp/lti/analysis.hpp"
 #include "py_format.hpp"
 
@@ -117,14 +118,7 @@ CommensurateRealization commensurate_realization(const Fotf& G, int max_denomina
 
 CommensurateRealization commensurate_realization(const std::vector<Fotf>& elements, int noutputs, int ninputs,
                                                  int max_denominator, double tolerance) {
-  if (noutputs < 1 || ninputs < 1) {
-    throw std::invalid_argument("noutputs and ninputs must be >= 1, got " + std::to_string(noutputs) + " and " +
-                                std::to_string(ninputs));
-  }
-  if (elements.size() != static_cast<std::size_t>(noutputs) * static_cast<std::size_t>(ninputs)) {
-    throw std::invalid_argument("elements must have noutputs * ninputs = " + std::to_string(noutputs * ninputs) +
-                                " entries (row-major), got " + std::to_string(elements.size()));
-  }
+  require_row_major_shape(elements.size(), noutputs, ninputs);
   CommensurateRealization r;
   r.alpha = base_order(elements, ninputs, max_denominator, tolerance, &r.lambda);
   std::vector<Block> blocks;

@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "fracpp/common/validate.hpp"
 #include "fracpp/calculus/convolution.hpp"
 #include "fracpp/lti/laplace.hpp"
 #include "fracpp/lti/realization.hpp"
@@ -208,14 +209,7 @@ Trace forced_simulation(const Siso& sys, const Eigen::VectorXd& t, const Eigen::
 }
 
 void check_shape(const std::vector<Siso>& elements, int noutputs, int ninputs) {
-  if (noutputs < 1 || ninputs < 1) {
-    throw std::invalid_argument("noutputs and ninputs must be >= 1, got " + std::to_string(noutputs) + " and " +
-                                std::to_string(ninputs));
-  }
-  if (elements.size() != static_cast<std::size_t>(noutputs) * static_cast<std::size_t>(ninputs)) {
-    throw std::invalid_argument("elements must have noutputs * ninputs = " + std::to_string(noutputs * ninputs) +
-                                " entries (row-major), got " + std::to_string(elements.size()));
-  }
+  require_row_major_shape(elements.size(), noutputs, ninputs);
 }
 
 std::string element_name(std::size_t k, int ninputs) {

@@ -15,6 +15,14 @@ template <class Matrix>
 Matrix rga_of(const Matrix& G) {
   using Scalar = typename Matrix::Scalar;
   const bool square = G.rows() == G.cols();
+  if (square) {
+    // A well-conditioned square G (the common case) needs no SVD: the LU's estimate of the
+    // 1-norm condition number is within a small factor of the 2-norm one (kappa_2 <= n kappa_1),
+    // far below the 1e14 limit here; near that limit the SVD below decides.
+    const Eigen::PartialPivLU<Matrix> lu(G);
+    const double rcond = lu.rcond();
+    if (std::isfinite(rcond) && rcond > 1e-10) return G.cwiseProduct(lu.inverse().transpose());
+  }
   // Singular vectors only for the pseudo-inverse of a non-square G.
   Eigen::JacobiSVD<Matrix> svd(G, square ? 0 : Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd sv = svd.singularValues();

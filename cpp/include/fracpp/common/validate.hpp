@@ -56,6 +56,19 @@ inline void require_nonempty(std::size_t size, const char* name) {
   if (size == 0) throw std::invalid_argument(std::string(name) + " must not be empty");
 }
 
+/// Throws std::invalid_argument unless a row-major list of `size` matrix elements has the shape
+/// noutputs x ninputs (both >= 1).
+inline void require_row_major_shape(std::size_t size, int noutputs, int ninputs) {
+  if (noutputs < 1 || ninputs < 1) {
+    throw std::invalid_argument("noutputs and ninputs must be >= 1, got " + std::to_string(noutputs) + " and " +
+                                std::to_string(ninputs));
+  }
+  if (size != static_cast<std::size_t>(noutputs) * static_cast<std::size_t>(ninputs)) {
+    throw std::invalid_argument("elements must have noutputs * ninputs = " + std::to_string(noutputs * ninputs) +
+                                " entries (row-major), got " + std::to_string(size));
+  }
+}
+
 /// Throws std::invalid_argument unless every element of a contiguous range is finite.
 template <class Iterator>
 inline void require_all_finite(Iterator first, Iterator last, const char* name) {

@@ -15,6 +15,22 @@ template <class Matrix>
 Matrix rga_of(const Matrix& G) {
   using Scalar = typename Matrix::Scalar;
   const bool square = G.rows() == G.cols();
+  if (G.rows() == 2 && G.cols() == 2) {
+    // TITO closed form: RGA = [[l, 1 - l], [1 - l, l]] with l = G11 G22 / det G; the 2-norm
+    // condition number from sigma_max^2 + sigma_min^2 = ||G||_F^2 and sigma_max sigma_min = |det G|.
+    const Scalar det = G(0, 0) * G(1, 1) - G(0, 1) * G(1, 0);
+    const double f = G.squaredNorm(), d = std::abs(det);
+    const double smax2 = 0.5 * (f + std::sqrt(std::max(0.0, f * f - 4.0 * d * d)));
+    const double cond = d > 0.0 ? std::sqrt(smax2) / (d / std::sqrt(smax2)) : std::numeric_limits<double>::infinity();
+    if (!std::isfinite(cond) || cond > 1e14) {
+      throw std::invalid_argument("gain matrix is singular (condition number " + detail::py_g(cond, 3) +
+                                  "); the RGA does not exist");
+    }
+    const Scalar l = G(0, 0) * G(1, 1) / det;
+    Matrix out(2, 2);
+    out << l, Scalar(1.0) - l, Scalar(1.0) - l, l;
+    return out;
+  }
   if (square) {
     // A well-conditioned square G (the common case) needs no SVD: the LU's estimate of the
     // 1-norm condition number is within a small factor of the 2-norm one (kappa_2 <= n kappa_1),

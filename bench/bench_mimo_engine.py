@@ -17,21 +17,13 @@ import sys
 
 import numpy as np
 
+from _timing import timeit as best
+
 WB = [["12.8*exp(-s)/(16.7s+1)", "-18.9*exp(-3s)/(21s+1)"],
       ["6.6*exp(-7s)/(10.9s+1)", "-19.4*exp(-3s)/(14.4s+1)"]]
 WB_FREE = [["12.8/(16.7s+1)", "-18.9/(21s+1)"], ["6.6/(10.9s+1)", "-19.4/(14.4s+1)"]]
 HALF = [["12.8*exp(-3s)/(16.7s^0.5+1)", "-18.9*exp(-s)/(21s^0.5+1)"],
         ["6.6*exp(-s)/(10.9s^0.5+1)", "-19.4*exp(-7s)/(14.4s^0.5+1)"]]
-
-
-def best(fn, repeat):
-    import time
-    out = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        out = min(out, time.perf_counter() - t0)
-    return out
 
 
 def measure_fracpp(repeat):

@@ -208,6 +208,19 @@ Trace forced_simulation(const Siso& sys, const Eigen::VectorXd& t, const Eigen::
   return r;
 }
 
+// One element's outcome into a matrix result: a single element's own status and message, or
+// for a matrix the failures named by element (the message is set once all are in).
+void merge_status(TimeResponse& r, const Trace& tr, bool single, const std::string& name, std::string& msgs) {
+  r.method = tr.method;
+  if (single) {
+    r.success = tr.success;
+    r.message = tr.message;
+  } else if (!tr.success) {
+    r.success = false;
+    msgs += (msgs.empty() ? "" : "; ") + name + ": " + tr.message;
+  }
+}
+
 void check_shape(const std::vector<Siso>& elements, int noutputs, int ninputs) {
   require_row_major_shape(elements.size(), noutputs, ninputs);
 }
@@ -248,14 +261,7 @@ TimeResponse element_responses(const std::vector<Siso>& elements, int noutputs, 
     const Trace tr = inversion ? invert(elements[k], t, s_power, o) : forced_simulation(elements[k], t, ones, o.method);
     r.outputs.row(static_cast<Eigen::Index>(k)) = tr.y.transpose();
     if (inversion) r.error_estimate.row(static_cast<Eigen::Index>(k)) = tr.err.transpose();
-    r.method = tr.method;
-    if (single) {
-      r.success = tr.success;
-      r.message = tr.message;
-    } else if (!tr.success) {
-      r.success = false;
-      msgs += (msgs.empty() ? "" : "; ") + element_name(k, ninputs) + ": " + tr.message;
-    }
+    merge_status(r, tr, single, element_name(k, ninputs), msgs);
   }
   if (!single) r.message = msgs.empty() ? "converged" : msgs;
   return r;
@@ -366,14 +372,7 @@ TimeResponse forced_response(const std::vector<Siso>& elements, int noutputs, in
                                  : forced_simulation(elements[k], t, row, options.method);
       r.outputs.row(i) += tr.y.transpose();
       if (inversion) r.error_estimate.row(i) += tr.err.transpose();
-      r.method = tr.method;
-      if (single) {
-        r.success = tr.success;
-        r.message = tr.message;
-      } else if (!tr.success) {
-        r.success = false;
-        msgs += (msgs.empty() ? "" : "; ") + element_name(k, ninputs) + ": " + tr.message;
-      }
+      merge_status(r, tr, single, element_name(k, ninputs), msgs);
     }
   }
   if (!single) r.message = msgs.empty() ? "converged" : msgs;

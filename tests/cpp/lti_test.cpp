@@ -305,3 +305,37 @@ TEST(Stability, FineOrdersFallBackToTheArgumentPrinciple) {
   EXPECT_EQ(r.method, "argument principle");
   EXPECT_TRUE(r.stable);
 }
+
+namespace {
+// Issue 11: inputs that crashed, hung or raised the wrong exception.
+TEST(FotfParse, DeepNestingIsRefusedNotAStackOverflow) {
+  const std::string deep = std::string(7000, '(') + "s" + std::string(7000, ')');
+  try {
+    (void)Fotf::parse(deep);
+    FAIL() << "7000 nested parentheses were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("nesting deeper than 200 levels"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)Fotf::parse(std::string(5000, '-') + "s"), std::invalid_argument);
+  const Fotf g = Fotf::parse(std::string(100, '(') + "s" + std::string(100, ')'));
+  expect_close(g.evaluate(cd(0.3, 0.4)), cd(0.3, 0.4));
+}
+
+TEST(FotfParse, NumberBeyondDoubleRangeIsAnInvalidArgument) {
+  try {
+    (void)Fotf::parse("1e309/(s+1)");
+    FAIL() << "1e309 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("number out of range"), std::string::npos) << e.what();
+  }
+  EXPECT_DOUBLE_EQ(Fotf::parse("1e308").dc_gain(), 1e308);
+}
+
+TEST(Fotf, OrdersAboveTheLimitAreRefused) {
+  EXPECT_THROW((void)Fotf::parse("1/(s^1e308 + 1)"), std::invalid_argument);
+  EXPECT_THROW((void)make({1}, {0}, {1, 1}, {1001, 0}), std::domain_error);
+  EXPECT_THROW((void)Fotf::parse("s^600 * s^600"), std::invalid_argument);
+  const Fotf ok = make({1}, {0}, {1, 1}, {1000, 0});
+  EXPECT_DOUBLE_EQ(ok.den_exponents()(0), Fotf::max_order);
+}
+}  // namespace

@@ -248,3 +248,15 @@ def test_plots_render(tmp_path):
     assert out.stat().st_size > 20000
     with pytest.raises(ValueError, match="plane"):
         fracpp.plot.root_locus_plot(g, plane="z")
+
+
+# Issue 11: inputs that crashed the interpreter, hung, or raised something other than ValueError.
+def test_hostile_strings_raise_value_error():
+    with pytest.raises(ValueError, match="nesting deeper than 200 levels"):
+        fracpp.tf("(" * 7000 + "s" + ")" * 7000)
+    with pytest.raises(ValueError, match="number out of range"):
+        fracpp.tf("1e309/(s+1)")
+    with pytest.raises(ValueError, match="orders up to 1000"):
+        fracpp.tf("1/(s^1e308 + 1)")
+    g = fracpp.tf("(" * 100 + "s" + ")" * 100)
+    assert g(0.5j) == pytest.approx(0.5j)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -246,6 +247,7 @@ class Parser {
   }
 
   Fotf unary() {
+    const Nested guard(*this, pos_);
     if (peek('-')) {
       ++pos_;
       return -unary();
@@ -283,6 +285,7 @@ class Parser {
 
   // Exponent: a signed primary (so s^-0.5 and s^(1/2) work, and s^2*x binds as (s^2)*x).
   Fotf unary_exponent() {
+    const Nested guard(*this, pos_);
     if (peek('-')) {
       ++pos_;
       return -unary_exponent();
@@ -363,14 +366,26 @@ class Parser {
       i = j;
       digits();
     }
-    const double v = std::stod(text_.substr(start, i - start));
-    if (!std::isfinite(v)) fail(start, "number out of range");
+    const std::string digits_text = text_.substr(start, i - start);
+    const double v = std::strtod(digits_text.c_str(), nullptr);  // inf on overflow, never throws
+    if (!std::isfinite(v)) fail(start, "number out of range (beyond about 1.8e308)");
     pos_ = i;
     return Fotf::constant(v);
   }
 
+  // Each nested parenthesis, exp( or unary sign recurses; the limit keeps the C++ stack safe.
+  static constexpr int kMaxDepth = 200;
+  struct Nested {
+    Parser& p;
+    Nested(Parser& parser, std::size_t at) : p(parser) {
+      if (++p.depth_ > kMaxDepth) p.fail(at, "nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+    }
+    ~Nested() { --p.depth_; }
+  };
+
   const std::string& text_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 void check_poly(const Eigen::Ref<const Eigen::VectorXd>& c, const Eigen::Ref<const Eigen::VectorXd>& e,
@@ -413,6 +428,12 @@ Fotf::Fotf(FoPolynomial num, FoPolynomial den, double delay) : num_(std::move(nu
 // Shifts exponents so that the smallest one over num and den is 0 (cancels a common s^m, or
 // clears negative exponents); a zero numerator becomes 0/1 without delay.
 void Fotf::canonicalize() {
+  for (const auto* p : {&num_, &den_}) {
+    if (!p->coefficients.allFinite()) {
+      throw std::domain_error("a coefficient overflowed to " + fmt(p->coefficients.cwiseAbs().maxCoeff()) +
+                              " (|coefficients| must stay below about 1.8e308)");
+    }
+  }
   if (poly_is_zero(num_)) {
     den_.coefficients = Eigen::VectorXd::Ones(1);
     den_.exponents = Eigen::VectorXd::Zero(1);
@@ -426,6 +447,11 @@ void Fotf::canonicalize() {
     for (auto* p : {&num_, &den_})
       for (Eigen::Index i = 0; i < p->exponents.size(); ++i)
         if (std::abs(p->exponents(i)) <= exponent_tolerance) p->exponents(i) = 0.0;
+  }
+  const double top = std::max(num_.exponents.maxCoeff(), den_.exponents.maxCoeff());
+  if (top > max_order) {
+    throw std::domain_error("orders up to " + fmt(max_order) + " are supported (the root finders, inverse Laplace "
+                            "transform and frequency responses are not accurate beyond), got s^" + fmt(top));
   }
 }
 

@@ -39,6 +39,9 @@ class Fotf {
  public:
   /// Exponents equal within this (relative to max(1, |exponent|)) are merged into one term.
   static constexpr double exponent_tolerance = 1e-12;
+  /// The largest order (exponent, after clearing negative ones) a Fotf may have: every
+  /// construction and operation beyond it throws std::domain_error.
+  static constexpr double max_order = 1000.0;
 
   /// Numerator first (python-control order). Coefficients and exponents must be finite, of equal
   /// non-zero length per polynomial; exponents real; delay >= 0. Negative exponents are cleared by

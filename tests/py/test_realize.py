@@ -9,17 +9,7 @@ from scipy import signal
 import fracpp
 from fracpp import tf, tf_matrix
 
-EX1 = [["1.2/(2s^0.5+1)", "0.6/(3s^0.7+1)"], ["0.5/(s^0.8+1)", "1.5/(3s^0.6+1)"]]
-EX2 = [["12.8*exp(-3s)/(16.7s^0.5+1)", "-18.9*exp(-s)/(21s^0.5+1)"],
-       ["6.6*exp(-s)/(10.9s^0.5+1)", "-19.4*exp(-7s)/(14.4s^0.5+1)"]]
-
-
-def fo(K, T, a, L=0.0):
-    """Independent evaluation of K exp(-L s) / (T s^a + 1) (principal branch)."""
-    return lambda s: K * np.exp(-L * s) / (T * s ** a + 1.0)
-
-
-EX1_F = [[fo(1.2, 2, 0.5), fo(0.6, 3, 0.7)], [fo(0.5, 1, 0.8), fo(1.5, 3, 0.6)]]
+from mimo_cases import EX1, EX1_F, EX2
 
 
 def realized_response(r, w):

@@ -7,7 +7,8 @@ import numbers
 
 import numpy as np
 
-__all__ = ["real", "integer", "choice", "vector", "matrix"]
+__all__ = ["real", "integer", "choice", "vector", "matrix", "control_kind", "control_tf_elements",
+           "control_ss_matrices"]
 
 
 def real(value, name, *, finite=False):
@@ -79,3 +80,44 @@ def matrix(value, name, rows=None, cols=None):
     if not np.all(np.isfinite(m)):
         raise ValueError(f"{name} must be finite")
     return m
+
+
+def control_kind(obj):
+    """``"tf"`` or ``"ss"`` for a python-control ``TransferFunction`` or ``StateSpace`` (found by
+    its class, without importing control), else None. A discrete-time one (``dt`` not 0 or None)
+    raises ValueError: fracpp's systems are continuous-time."""
+    names = {c.__name__ for c in type(obj).__mro__ if c.__module__.split(".")[0] == "control"}
+    kind = "tf" if "TransferFunction" in names else "ss" if "StateSpace" in names else None
+    if kind is not None:
+        dt = getattr(obj, "dt", 0)
+        if dt is not None and dt is not False and dt != 0:
+            raise ValueError(f"sys is a discrete-time python-control system (dt={dt!r}); fracpp handles "
+                             "continuous-time systems only (dt=0), convert it with control.d2c first")
+    return kind
+
+
+def control_tf_elements(obj):
+    """The elements of a python-control system as rows of ``(num, den)`` coefficient arrays in
+    descending integer powers of s (a StateSpace is converted by python-control's ``tf``)."""
+    ss = control_kind(obj) == "ss"
+    if ss:
+        import control
+    rows = []
+    for i in range(obj.noutputs):
+        row = []
+        for j in range(obj.ninputs):
+            # Element by element: python-control converts a MIMO StateSpace only with slycot.
+            g = control.tf(obj[i, j]) if ss else obj
+            k = (0, 0) if ss else (i, j)
+            num = np.atleast_1d(np.asarray(g.num_array[k], dtype=float))
+            den = np.atleast_1d(np.asarray(g.den_array[k], dtype=float))
+            if not (np.all(np.isfinite(num)) and np.all(np.isfinite(den))):
+                raise ValueError(f"sys element [{i}, {j}] has non-finite coefficients")
+            row.append((num, den))
+        rows.append(row)
+    return rows
+
+
+def control_ss_matrices(obj):
+    """``(A, B, C, D)`` of a python-control StateSpace as float arrays."""
+    return tuple(np.atleast_2d(np.asarray(getattr(obj, k), dtype=float)) for k in "ABCD")

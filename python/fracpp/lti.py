@@ -29,7 +29,7 @@ import numpy as np
 
 from . import _core
 from ._base import LTI
-from ._validate import vector
+from ._validate import control_kind, control_tf_elements, integer, real, vector
 from .approx import FrequencyResponse
 
 __all__ = [
@@ -153,7 +153,7 @@ class Fotf(_Evaluable):
             return
         self._c = _core.Fotf(vector(num_coeffs, "num_coeffs"), vector(num_exponents, "num_exponents"),
                              vector(den_coeffs, "den_coeffs"), vector(den_exponents, "den_exponents"),
-                             float(delay))
+                             real(delay, "delay"))
 
     @classmethod
     def _wrap(cls, c):
@@ -168,7 +168,7 @@ class Fotf(_Evaluable):
 
     def with_delay(self, delay):
         """The same transfer function with the given delay."""
-        return Fotf._wrap(self._c.with_delay(float(delay)))
+        return Fotf._wrap(self._c.with_delay(real(delay, "delay")))
 
     def num_terms(self):
         """Numerator ``(coefficients, exponents)``, exponents descending."""
@@ -198,6 +198,16 @@ class Fotf(_Evaluable):
         """``lim_{s->0+} G(s)``: finite, 0 or +-inf."""
         return self._c.dc_gain()
 
+    def to_control(self):
+        """The python-control ``TransferFunction`` of an integer-order, delay-free G.
+
+        Raises ValueError for a non-integer order or a delay (python-control has neither); the
+        message suggests a rational approximation.
+        """
+        import control
+        num, den = _integer_polynomials(self, "G")
+        return control.tf(num, den)
+
     # --- algebra ---------------------------------------------------------------------------------
     @staticmethod
     def _coerce(other):
@@ -205,6 +215,8 @@ class Fotf(_Evaluable):
             return other._c
         if isinstance(other, numbers.Real) or (isinstance(other, np.ndarray) and other.ndim == 0):
             return _core.Fotf.constant(float(other))
+        if control_kind(other) is not None:
+            return _from_control(other, "other")._c
         return None
 
     def __add__(self, other):
@@ -247,7 +259,7 @@ class Fotf(_Evaluable):
 
     def __pow__(self, exponent):
         """Integer powers of any G; real powers of monomials ``c s**a`` (``s**0.5``)."""
-        return Fotf._wrap(self._c.pow(float(exponent)))
+        return Fotf._wrap(self._c.pow(real(exponent, "exponent")))
 
     def feedback(self, other=1, sign=-1):
         """Closed loop ``self / (1 - sign * self * other)``; see :func:`feedback`."""
@@ -396,7 +408,8 @@ def tf(*args, delay=None):
     ``tf(num_coeffs, num_exponents, den_coeffs, den_exponents)``
         Explicit exponents, numerator first.
     ``tf(sys)``
-        A copy of a :class:`Fotf`.
+        A copy of a :class:`Fotf`, or the Fotf of a SISO python-control ``TransferFunction`` or
+        ``StateSpace`` (continuous-time; MIMO ones go to :func:`~fracpp.tf_matrix`).
 
     Parameters
     ----------
@@ -414,6 +427,8 @@ def tf(*args, delay=None):
         g = Fotf._wrap(args[0]._c)
     elif len(args) == 1 and isinstance(args[0], numbers.Real):
         g = Fotf._wrap(_core.Fotf.constant(float(args[0])))
+    elif len(args) == 1 and control_kind(args[0]) is not None:
+        g = _from_control(args[0], "sys")
     elif len(args) == 2:
         num, den = (vector(a, n) for a, n in zip(args, ("num", "den")))
         if num.size == 0 or den.size == 0:
@@ -421,12 +436,48 @@ def tf(*args, delay=None):
         g = Fotf(num, np.arange(num.size - 1, -1, -1.0), den, np.arange(den.size - 1, -1, -1.0))
     elif len(args) == 4:
         g = Fotf(*args)
+    elif len(args) == 1:
+        raise ValueError("tf(sys) takes a string, a Fotf, a real number or a python-control system, got "
+                         f"{type(args[0]).__name__} (coefficient lists go as tf(num, den))")
     else:
         raise ValueError("tf takes a string, a Fotf, (num, den) or (num, num_exp, den, den_exp); "
                          f"got {len(args)} positional arguments")
     if delay is not None:
-        g = g.with_delay(float(delay))
+        g = g.with_delay(real(delay, "delay"))
     return g
+
+
+def _from_control(x, name):
+    """The Fotf of a SISO python-control system (the conversion itself: _validate)."""
+    rows = control_tf_elements(x)
+    if len(rows) != 1 or len(rows[0]) != 1:
+        raise ValueError(f"{name} is a python-control system with {len(rows)} outputs and {len(rows[0])} inputs; "
+                         "this needs a SISO system (use fracpp.tf_matrix for a MIMO one, or pick an element "
+                         "sys[i, j])")
+    num, den = rows[0][0]
+    if not np.any(den != 0):
+        raise ValueError(f"{name} has a zero denominator")
+    return tf(num, den)
+
+
+def _integer_polynomials(g, name):
+    """Dense descending coefficients of the numerator and denominator of an integer-order,
+    delay-free Fotf, or a ValueError saying what python-control cannot represent."""
+    if g.delay != 0:
+        raise ValueError(f"{name} has a delay ({g.delay:g}); python-control has no delays: approximate "
+                         f"exp(-{g.delay:g} s) first, e.g. control.pade({g.delay:g}, 5), and multiply")
+    out = []
+    for c, e in (g.num_terms(), g.den_terms()):
+        bad = e[np.abs(e - np.round(e)) > 1e-12]
+        if bad.size:
+            raise ValueError(f"{name} has the non-integer order s^{bad[0]:g}; python-control needs integer "
+                             "orders: approximate it first (fracpp.realize_filter(G, dt).zpk is an Oustaloup "
+                             "rational approximation; fracpp.oustaloup(alpha, ...) approximates s^alpha)")
+        k = np.round(e).astype(int)
+        p = np.zeros(int(k.max()) + 1 if k.size else 1)
+        np.add.at(p, k.max() - k if k.size else [], c)
+        out.append(p)
+    return out
 
 
 def _as_fotf(x, name="sys"):
@@ -439,7 +490,10 @@ def _as_fotf(x, name="sys"):
         return tf(float(x))
     if isinstance(x, str):
         return tf(x)
-    raise ValueError(f"{name} must be a Fotf, a number or a string, got {type(x).__name__}")
+    if control_kind(x) is not None:
+        return _from_control(x, name)
+    raise ValueError(f"{name} must be a Fotf, a python-control TransferFunction or StateSpace, a number "
+                     f"or a string, got {type(x).__name__}")
 
 
 def feedback(sys1, sys2=1, sign=-1):
@@ -500,7 +554,8 @@ def commensurate_order(sys, max_denominator=1000, tolerance=1e-9):
     Each exponent is matched to a fraction p/q (continued fractions, q <= max_denominator,
     |error| <= tolerance); lambda is the LCM of the q. Not commensurate if that fails.
     """
-    c = _core.fotf_commensurate_order(_as_fotf(sys)._c, int(max_denominator), float(tolerance))
+    c = _core.fotf_commensurate_order(_as_fotf(sys)._c, integer(max_denominator, "max_denominator", 1),
+                                      real(tolerance, "tolerance", finite=True))
     lam = c.lambda_
     return CommensurateOrder(c.commensurate, lam, 1.0 / lam if lam else float("nan"), c.num_degree, c.den_degree,
                              np.asarray(c.num_powers), np.asarray(c.den_powers))
@@ -559,7 +614,8 @@ def stability_margins(sys, omega_min=1e-4, omega_max=1e4, points_per_decade=200)
     if isinstance(sys, FotfSum):
         raise ValueError("stability_margins of a FotfSum is not implemented; use a single-delay Fotf")
     g = _as_fotf(sys)
-    m = _core.fotf_stability_margins(g._c, float(omega_min), float(omega_max), int(points_per_decade))
+    omega_min, omega_max = real(omega_min, "omega_min", finite=True), real(omega_max, "omega_max", finite=True)
+    m = _core.fotf_stability_margins(g._c, omega_min, omega_max, integer(points_per_decade, "points_per_decade", 1))
     w = np.logspace(np.log10(omega_min), np.log10(omega_max),
                     int(np.ceil(np.log10(omega_max / omega_min) * points_per_decade)) + 1)
     dist = np.abs(1 + g(1j * w))

@@ -25,7 +25,8 @@ from . import _core
 from ._base import LTI
 from ._response import from_core, response_method, time_vector
 from .approx import FrequencyResponse, SosFilter, Zpk
-from .lti import Fotf, FotfSum, tf
+from ._validate import control_kind, control_tf_elements
+from .lti import Fotf, FotfSum, _integer_polynomials, tf
 
 __all__ = ["TfMatrix", "tf_matrix", "rga", "rga_pairing", "RgaPairing", "decoupler", "Decoupler",
            "simplified_decoupler", "realize_filter", "RealizedFilter", "DecouplerFilter"]
@@ -40,7 +41,10 @@ def _element(x, where):
         return tf(float(x))
     if isinstance(x, np.ndarray) and x.ndim == 0:
         return tf(float(x))
-    raise ValueError(f"element {where} must be a Fotf, FotfSum, string or real number, got {x!r}")
+    if control_kind(x) is not None:
+        return tf(x)
+    raise ValueError(f"element {where} must be a Fotf, FotfSum, string, real number or SISO python-control "
+                     f"system, got {x!r}")
 
 
 def _wrap_element(c):
@@ -82,7 +86,9 @@ class TfMatrix(LTI):
             inputs = c.input_names if inputs is None else inputs
             outputs = c.output_names if outputs is None else outputs
         else:
-            if isinstance(elements, (Fotf, FotfSum, numbers.Real, str)):
+            if control_kind(elements) is not None:
+                elements = [[tf(num, den) for num, den in row] for row in control_tf_elements(elements)]
+            elif isinstance(elements, (Fotf, FotfSum, numbers.Real, str)):
                 elements = [[elements]]
             try:
                 rows = [list(r) for r in elements]
@@ -180,6 +186,24 @@ class TfMatrix(LTI):
         """Matrix of DC gains ``lim_{s->0+} P_ij(s)`` (delays do not change them)."""
         return np.array(self._c.dc_gain())
 
+    def to_control(self):
+        """The python-control MIMO ``TransferFunction`` of a matrix of integer-order, delay-free
+        Fotf elements (ValueError naming the element otherwise)."""
+        import control
+        num, den = [], []
+        for i in range(self.noutputs):
+            num.append([])
+            den.append([])
+            for j in range(self.ninputs):
+                g = self[i, j]
+                if isinstance(g, FotfSum):
+                    raise ValueError(f"element [{i}, {j}] is a sum of differently delayed terms; python-control "
+                                     "has no delays")
+                n, d = _integer_polynomials(g, f"element [{i}, {j}]")
+                num[i].append(n)
+                den[i].append(d)
+        return control.tf(num, den)
+
     # --- algebra ---------------------------------------------------------------------------------
     def __add__(self, other):
         if isinstance(other, TfMatrix):
@@ -236,7 +260,7 @@ def tf_matrix(elements, inputs=None, outputs=None):
 def _as_matrix(sys):
     if isinstance(sys, TfMatrix):
         return sys
-    if isinstance(sys, (Fotf, FotfSum)):
+    if isinstance(sys, (Fotf, FotfSum, str)):
         return TfMatrix([[sys]])
     return TfMatrix(sys)
 
@@ -259,10 +283,18 @@ def rga(sys, omega=None):
     ValueError
         Singular or rank-deficient (DC) gain matrix.
     """
-    if not isinstance(sys, (TfMatrix, Fotf, FotfSum)):
-        K = np.asarray(sys, dtype=float)
+    if not isinstance(sys, (TfMatrix, Fotf, FotfSum)) and control_kind(sys) is None:
+        try:
+            K = np.asarray(sys, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"sys must be a TfMatrix, a python-control system or a 2-D array of real gains, "
+                             f"got {type(sys).__name__}") from None
         if K.ndim != 2 or 0 in K.shape:
             raise ValueError(f"RGA needs a 2-D gain matrix, got shape {K.shape}")
+        bad = np.argwhere(~np.isfinite(K))
+        if bad.size:
+            i, j = (int(v) for v in bad[0])
+            raise ValueError(f"the gain matrix must be finite: element [{i}, {j}] is {K[i, j]}")
         return _core.rga_gains(K)
     P = _as_matrix(sys)
     if omega is None:
@@ -290,7 +322,7 @@ def rga_pairing(sys_or_rga, omega=None):
         ``pairs[k] = (output, input)``, ``lambdas``, ``score`` = sum |lambda - 1|,
         ``all_positive``, ``message``.
     """
-    if isinstance(sys_or_rga, (TfMatrix, Fotf, FotfSum)):
+    if isinstance(sys_or_rga, (TfMatrix, Fotf, FotfSum)) or control_kind(sys_or_rga) is not None:
         P = _as_matrix(sys_or_rga)
         return _core.rga_pairing_system(P._c, None if omega is None else float(omega))
     L = np.real(np.asarray(sys_or_rga))

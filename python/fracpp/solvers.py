@@ -114,21 +114,46 @@ def solve_fode(fun, t_span, y0, alpha, dt, method="pi-trapezoidal", jac=None, ar
     t0, t_end = _t_span(t_span)
     dt = real(dt, "dt", finite=True)
     _method(method)
-    y0 = np.asarray(y0, dtype=float)
+    try:
+        y0 = np.asarray(y0, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"y0 must be an array of real initial values, got {y0!r:.60}") from None
     if y0.ndim == 0:
         y0 = y0.reshape(1, 1)
     elif y0.ndim == 1:
         y0 = y0.reshape(-1, 1)
     elif y0.ndim != 2:
         raise ValueError(f"y0 must have shape (n,) or (n, ceil(max alpha)), got {y0.shape}")
-    alpha = np.atleast_1d(np.asarray(alpha, dtype=float))
+    try:
+        alpha = np.atleast_1d(np.asarray(alpha, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"alpha must be a real order in (0, 2) or an array of them, got {alpha!r:.60}") from None
     if alpha.ndim != 1:
         raise ValueError(f"alpha must be a scalar or a 1-D array, got shape {alpha.shape}")
     if y0.shape[1] == 1 and np.all(np.isfinite(alpha)) and alpha.max() > 1 and alpha.max() < 2:
         raise ValueError("y0 must have shape (n, 2) when an order exceeds 1 "
                          "(column 1 holds the initial derivatives)")
+    _check_rhs(fun, t0, y0[:, 0], args)
     return _core._solve_fode(fun, jac, tuple(args), t0, t_end, y0, alpha, dt, method,
                              int(corrector_iterations), int(newton_max_iterations), float(newton_tol))
+
+
+def _check_rhs(fun, t0, y0, args):
+    """One call of ``fun(t0, y0, *args)`` before the solve, so that a function returning None
+    or something that is not n real numbers is named as such (the solver would only see
+    non-finite values)."""
+    n = y0.size
+    out = fun(t0, y0.copy(), *args)
+    if out is None:
+        raise ValueError(f"fun returned None at t = {t0:g} (a missing return statement?); it must return "
+                         f"a float array of shape ({n},), one derivative per state")
+    try:
+        a = np.asarray(out, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"fun must return a float array of shape ({n},), got {type(out).__name__} "
+                         f"{out!r:.60}") from None
+    if a.size != n:
+        raise ValueError(f"fun must return {n} values (one per state), got shape {a.shape}")
 
 
 def _system_call(A, B, C, D, alpha, t, u, x0, extra=None):

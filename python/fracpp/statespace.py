@@ -10,8 +10,8 @@ import numpy as np
 
 from . import _core
 from ._base import LTI
-from ._response import StateSpaceResponse, TimeResponse
-from ._validate import matrix
+from ._response import StateSpaceResponse, TimeResponse, unit_steps
+from ._validate import control_kind, control_ss_matrices, matrix
 from .lti import Fotf
 from .mimo import tf_matrix
 from .solvers import linear_fode_exact, solve_linear_fode
@@ -171,6 +171,16 @@ class FoStateSpace(LTI):
         r = _core.commensurate_realization(elements, len(rows), len(rows[0]), int(max_denominator), float(tolerance))
         return cls(r.alpha, r.A, r.B, r.C, r.D)
 
+    def to_control(self):
+        """The python-control ``StateSpace`` of an integer-order model (alpha = 1); ValueError
+        otherwise."""
+        if self.alpha != 1.0:
+            raise ValueError(f"to_control needs alpha = 1 (python-control has integer orders only), got alpha = "
+                             f"{self.alpha:g}: approximate s^{self.alpha:g} by a rational function first "
+                             "(fracpp.oustaloup)")
+        import control
+        return control.ss(self.A, self.B, self.C, self.D)
+
     # --- controllability and observability (theorems 7-8) ------------------------------------------
     def controllability_matrix(self):
         """``[B, AB, ..., A^(n-1) B]`` (eq. 4.5)."""
@@ -250,7 +260,8 @@ class FoStateSpace(LTI):
             x = r.states.reshape(len(cols), self.nstates, t.size).transpose(1, 0, 2)
             if (self.issiso() if squeeze is None else squeeze):
                 y = np.squeeze(y)
-            return TimeResponse(t, y, None, r.success, r.message, method=method, title="step response", states=x)
+            return TimeResponse(t, y, self._steps(cols, t, y), r.success, r.message, method=method,
+                                title="step response", states=x, ntraces=len(cols), issiso=y.ndim == 1)
         ys, xs, ok, msg = [], [], True, ""
         for j in inputs:
             u = np.zeros((self.ninputs, t.size))
@@ -265,7 +276,14 @@ class FoStateSpace(LTI):
             squeeze = self.issiso()
         if squeeze:
             y = np.squeeze(y)
-        return TimeResponse(t, y, None, ok, msg, method=method, title="step response", states=x)
+        cols = list(inputs)
+        return TimeResponse(t, y, self._steps(cols, t, y), ok, msg, method=method, title="step response",
+                            states=x, ntraces=len(cols), issiso=y.ndim == 1)
+
+    def _steps(self, cols, t, y):
+        # The unit steps, python-control's (ninputs, ntraces, ntimes), squeezed like the outputs.
+        u = unit_steps(self.ninputs, t.size, False)[:, cols]
+        return u.reshape(-1) if y.ndim == 1 and u.shape[0] == 1 else u
 
     def forced_response(self, t, u=None, x0=None, method="pi-trapezoidal", squeeze=None):
         """Response to samples ``u`` (interpolated linearly, :func:`~fracpp.solve_linear_fode`)
@@ -316,8 +334,12 @@ class FoStateSpace(LTI):
                 f"C =\n{np_str(self.C)}\nD =\n{np_str(self.D)}")
 
 
-def ss(alpha, A, B, C, D=None):
+def ss(alpha, A=None, B=None, C=None, D=None):
     """Pseudo state space model ``D^alpha x = A x + B u``, ``y = C x + D u``.
+
+    ``ss(sys)`` with one argument converts a python-control ``StateSpace`` (alpha = 1, the same
+    matrices) or ``TransferFunction`` (its python-control realization), or realizes a fracpp
+    Fotf / TfMatrix as :meth:`FoStateSpace.from_tf` does.
 
     Parameters
     ----------
@@ -340,7 +362,26 @@ def ss(alpha, A, B, C, D=None):
     >>> sys = fracpp.ss(0.7, [[0, 1], [-0.1, -0.2]], [0, 1], [0.1, 0.3])
     >>> G = sys.to_tf()   # (3 s^0.7 + 1) / (10 s^1.4 + 2 s^0.7 + 1)
     """
+    if A is None and B is None and C is None and D is None:
+        return _one_system(alpha)
+    if A is None or B is None or C is None:
+        raise ValueError("ss takes (alpha, A, B, C[, D]) or one system")
     return FoStateSpace(alpha, A, B, C, D)
+
+
+def _one_system(sys):
+    kind = control_kind(sys)
+    if kind == "ss":
+        return FoStateSpace(1.0, *control_ss_matrices(sys))
+    if kind == "tf":
+        import control
+        return FoStateSpace(1.0, *control_ss_matrices(control.ss(sys)))
+    if isinstance(sys, FoStateSpace):
+        return sys
+    if isinstance(sys, LTI):
+        return FoStateSpace.from_tf(sys)
+    raise ValueError("ss takes (alpha, A, B, C[, D]) or one system (a python-control StateSpace or "
+                     f"TransferFunction, a fracpp Fotf or TfMatrix), got {type(sys).__name__}")
 
 
 ss.from_tf = FoStateSpace.from_tf

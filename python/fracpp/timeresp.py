@@ -19,14 +19,20 @@ therefore selects it; ``method="solver"`` (the FractionalStepper on a pseudo sta
 s^q) remains selectable for commensurate systems.
 """
 import math
+import numbers
+from dataclasses import dataclass
 
 import numpy as np
 
 from . import _core
-from ._response import TimeResponse, from_core, response_method, time_vector
+from ._base import LTI
+from ._response import TimeResponse, from_core, response_method, time_vector, unit_steps
+from ._validate import control_kind, control_ss_matrices, integer, real
+from .lti import Fotf, FotfSum, commensurate_order, poles, tf
+from .mimo import TfMatrix
 from .statespace import FoStateSpace
 
-__all__ = ["TimeResponse", "step_response", "impulse_response", "forced_response",
+__all__ = ["TimeResponse", "step_response", "impulse_response", "forced_response", "step_info", "StepInfo",
            "inverse_response_metrics", "inverse_response_map", "plot_inverse_response_map"]
 
 _CORE_SISO = (_core.Fotf, _core.FotfSum)
@@ -56,6 +62,215 @@ def _core_siso(g):
 
 
 
+
+
+def _system(sys):
+    """Any system a response function takes: a string parses as :func:`~fracpp.tf`, a real
+    number is a static gain, a python-control TransferFunction becomes a Fotf (SISO) or a
+    TfMatrix, a python-control StateSpace a FoStateSpace of order 1; fracpp systems and objects
+    meeting the contract of the module docstring pass unchanged."""
+    if isinstance(sys, str):
+        return tf(sys)
+    if isinstance(sys, numbers.Real) and not isinstance(sys, bool):
+        return tf(float(sys))
+    kind = control_kind(sys)
+    if kind == "ss":
+        A, B, C, D = control_ss_matrices(sys)
+        if A.size == 0:
+            return TfMatrix([[float(v) for v in row] for row in D]) if D.shape != (1, 1) else tf(float(D[0, 0]))
+        return FoStateSpace(1.0, A, B, C, D)
+    if kind == "tf":
+        return tf(sys) if (sys.noutputs, sys.ninputs) == (1, 1) else TfMatrix(sys)
+    if isinstance(sys, LTI) or callable(sys) or hasattr(sys, "num_terms") or \
+            all(hasattr(sys, k) for k in ("noutputs", "ninputs", "__getitem__")):
+        return sys
+    raise ValueError("sys must be a fracpp system (Fotf, FotfSum, TfMatrix, FoStateSpace), a python-control "
+                     f"TransferFunction or StateSpace, a string or a real number, got {type(sys).__name__}")
+
+
+def _elements(sys):
+    """The SISO elements of a (coerced) system, row-major."""
+    if isinstance(sys, FoStateSpace):
+        g = sys.to_tf()
+        return [g] if isinstance(g, Fotf) else _elements(g)
+    if _is_mimo(sys) or (hasattr(sys, "noutputs") and not isinstance(sys, (Fotf, FotfSum))):
+        return [sys[i, j] for i in range(sys.noutputs) for j in range(sys.ninputs)]
+    return [sys]
+
+
+_SQRT_EPS = math.sqrt(np.spacing(1.0))
+
+
+def _pole_modes(g, is_step):
+    """python-control's mode rule (timeresp._ideal_tfinal_and_dt) on the first-sheet poles of a
+    delay-free Fotf: the modes whose step (impulse) contribution |residue / p| (|residue|) is
+    above a tenth of the largest count; each decays to 1/1000 in log(1000)/|Re p| and is sampled
+    25 times per period. Returns (tfinal list, dt list, has a pole at 0, any pole known)."""
+    c = commensurate_order(g)
+    if not c.commensurate or c.lambda_ > 50:
+        return [], [], False, False
+    try:
+        p = poles(g)
+    except ValueError:
+        return [], [], False, False
+    if p.size == 0:
+        return [], [], False, True
+    b, beta = g.num_terms()
+    a, alpha = g.den_terms()
+    wn = np.abs(p)
+    origin = bool(np.any(wn < _SQRT_EPS))
+    nz = wn >= _SQRT_EPS
+    q = p[nz]
+    num = np.array([np.sum(b * z ** beta) for z in q])
+    dden = np.array([np.sum(a * alpha * z ** (alpha - 1)) for z in q])
+    sep = np.array([np.min(np.abs(q[k] - np.delete(q, k)), initial=np.inf) for k in range(q.size)])
+    ok = sep > 1e-6 * np.maximum(1.0, np.abs(q))
+    dc = np.zeros(q.size)
+    dc[ok] = np.abs(num[ok] / dden[ok]) / (wn[nz][ok] if is_step else 1.0)
+    dc[q.imag != 0] *= 2
+    relevant = ~ok | (dc > 0.1 * dc.max(initial=0.0))
+    q, w = q[relevant], wn[nz][relevant]
+    iw = (q.imag != 0) & (np.abs(q.real) <= _SQRT_EPS)
+    tfinal = list(5 * 2 * np.pi / w[iw]) + list(np.log(1000) / np.abs(q[~iw].real))
+    texp = np.log(1000) / np.abs(q[~iw].real)
+    dt = list(2 * np.pi / 25 / w[iw]) + list(np.minimum(texp / 50, 2 * np.pi / 25 / w[~iw]))
+    return tfinal, dt, origin, True
+
+
+def _bandwidth(g):
+    """The frequency where |G(j w)| first falls 3 dB below its low-frequency value (finite,
+    non-zero DC gain), else where it crosses 1, else 1 rad/s."""
+    w = np.logspace(-6, 6, 601)
+    mag = np.abs(g(1j * w))
+    k0 = float(np.abs(g.dcgain()))
+    level = k0 / math.sqrt(2) if 0 < k0 < np.inf else 1.0
+    below = np.nonzero(mag < level)[0] if 0 < k0 < np.inf else np.nonzero(np.diff(np.sign(mag - 1.0)))[0]
+    return float(w[below[0]]) if below.size else 1.0
+
+
+def _cut_modes(g, is_step):
+    """The branch-cut part of a non-integer-order response (algebraic, not exponential): from the
+    response itself on a log grid of 1e-3 to 1e4 times 1/w_b (w_b from :func:`_bandwidth`), the
+    time after which the step response stays within 2 % of the DC gain (at most 1e4 / w_b);
+    without a finite non-zero DC gain, 10 / w_b. Sampled 25 times per 2 pi / w_b."""
+    wb = _bandwidth(g)
+    k0 = g.dcgain()
+    t_settle = 10.0 / wb
+    if np.isfinite(k0) and k0 != 0:
+        t = np.geomspace(1e-3, 1e4, 141) / wb
+        y = np.asarray(_core.step_response(g._c, t, "auto", 0, 1e-8).outputs[0])
+        outside = np.nonzero(~(np.abs(y / k0 - 1.0) < 0.02))[0]
+        t_settle = float(t[min(outside[-1] + 1, t.size - 1)]) if outside.size else float(t[0])
+    return [t_settle], [2 * np.pi / 25 / wb]
+
+
+def _default_timepts(sys, is_step=True, num=None):
+    """The time vector of a response called without one. The rule, python-control's for
+    integer-order systems (``control.timeresp._default_time_vector``), extended:
+
+    * every element's first-sheet poles p give modes as python-control's (see ``_pole_modes``):
+      tfinal = log(1000) / |Re p| (5 periods for a pole on the imaginary axis) over the modes
+      that matter, dt = min(tfinal / 50, 2 pi / (25 |p|));
+    * an element with non-integer orders adds its branch-cut part (``_cut_modes``: the 2 %
+      settling time of the step response, found from the response on a log grid, and 25
+      samples per period at the 3 dB bandwidth);
+    * a delay adds itself to tfinal; a pole at 0 multiplies tfinal by 5; a static gain gives
+      tfinal 5, dt 0.1, pure integrators tfinal 25, dt 0.5;
+    * N = tfinal / dt + 1 points, clipped to [100, 5000], from 0 to the largest tfinal.
+    """
+    tfinal, dt, origin, dynamic = [], [], False, False
+    for g in _elements(sys):
+        if not isinstance(g, (Fotf, FotfSum)):
+            raise ValueError("timepts must be given for a system that only evaluates G(s) (it has no "
+                             "num_terms()/den_terms() to choose a time vector from)")
+        for h in (g.terms if isinstance(g, FotfSum) else [g]):
+            h0 = h.without_delay()
+            _, e_num = h0.num_terms()
+            _, e_den = h0.den_terms()
+            if np.all(e_den == 0) and np.all(e_num == 0):
+                continue
+            dynamic = True
+            tf_k, dt_k, o, _ = _pole_modes(h0, is_step)
+            if np.any(np.abs(np.concatenate([e_num, e_den]) - np.round(np.concatenate([e_num, e_den]))) > 1e-12):
+                t_c, dt_c = _cut_modes(h0, is_step)
+                tf_k, dt_k = tf_k + t_c, dt_k + dt_c
+            origin |= o
+            if tf_k:
+                tfinal.append(max(tf_k) + h.delay)
+                dt += dt_k
+            elif h.delay > 0:
+                tfinal.append(h.delay)
+    if not dynamic:
+        t_end, step = 5.0, 0.1
+    elif not dt:
+        t_end, step = 25.0 + max(tfinal, default=0.0), 0.5
+    else:
+        t_end, step = max(tfinal) * (5 if origin else 1), min(dt)
+    n = int(np.clip(np.ceil(t_end / step) + 1, 100, 5000)) if num is None else integer(num, "timepts_num", 2)
+    return np.linspace(0.0, t_end, n)
+
+
+def _times(sys, timepts, T, timepts_num, T_num, is_step):
+    """timepts (or python-control's T), a scalar final time or None (the default rule)."""
+    if T is not None:
+        if timepts is not None:
+            raise ValueError("give timepts or T (its python-control name), not both")
+        timepts = T
+    if T_num is not None:
+        if timepts_num is not None:
+            raise ValueError("give timepts_num or T_num, not both")
+        timepts_num = T_num
+    if timepts is None:
+        return _default_timepts(sys, is_step, timepts_num)
+    if np.ndim(timepts) == 0 and timepts_num is not None:
+        return np.linspace(0.0, real(timepts, "timepts", finite=True), integer(timepts_num, "timepts_num", 2))
+    return time_vector(timepts)
+
+
+def _zero_initial_state(initial_state, X0):
+    x0 = initial_state if X0 is None else X0
+    if x0 is not None and np.any(np.asarray(x0, dtype=float) != 0):
+        raise ValueError("a non-zero initial_state needs a state-space model: use FoStateSpace.forced_response"
+                         "(t, u, x0) or FoStateSpace.initial_response")
+
+
+def _select(sys, input, output):
+    """The subsystem from the chosen input to the chosen output (python-control's input_indices /
+    output_indices, or input / output)."""
+    if input is None and output is None:
+        return sys
+    if not hasattr(sys, "noutputs") or not hasattr(sys, "__getitem__"):
+        raise ValueError("input and output selection needs a system with noutputs, ninputs and sys[i, j]")
+    rows = range(sys.noutputs) if output is None else np.atleast_1d(output).tolist()
+    cols = range(sys.ninputs) if input is None else np.atleast_1d(input).tolist()
+    for k, n, what in [(k, sys.noutputs, "output") for k in rows] + [(k, sys.ninputs, "input") for k in cols]:
+        integer(k, what)
+        if not 0 <= int(k) < n:
+            raise ValueError(f"{what} index must be in [0, {n}), got {k}")
+    rows, cols = [int(k) for k in rows], [int(k) for k in cols]
+    if len(rows) == 1 and len(cols) == 1 and not isinstance(sys, FoStateSpace):
+        return sys[rows[0], cols[0]]
+    if isinstance(sys, FoStateSpace):
+        return sys[rows, cols]
+    return TfMatrix([[sys[i, j] for j in cols] for i in rows])
+
+
+def _squeezed(r, squeeze):
+    if squeeze not in (None, True, False):
+        raise ValueError(f"squeeze must be None, True or False, got {squeeze!r}")
+    if squeeze is not None:
+        r.squeeze = bool(squeeze)
+    return r
+
+
+def _feedthrough(g):
+    """The weight of the Dirac term of an impulse response: lim G(s) as s -> inf (delay aside)."""
+    if isinstance(g, FotfSum):
+        return float(sum(_feedthrough(h) for h in g.terms))
+    if not isinstance(g, Fotf):
+        return 0.0
+    order = g.relative_order()
+    return float(g.high_frequency_gain()) if abs(order) <= 1e-12 else 0.0
 
 
 def _check_proper_generic(sys, what):
@@ -222,15 +437,28 @@ def _state_space_method(method):
     return {"method": method}
 
 
-def step_response(sys, timepts, method="auto", nodes=0, tol=1e-8):
+def _quadrature(nodes, tol):
+    return integer(nodes, "nodes", 0), real(tol, "tol", finite=True)
+
+
+def step_response(sys, timepts=None, method="auto", nodes=0, tol=1e-8, *, T=None, input=None, output=None,
+                  input_indices=None, output_indices=None, squeeze=None, timepts_num=None, T_num=None,
+                  initial_state=None, X0=None):
     """Step response of a fractional-order system.
 
     Parameters
     ----------
-    sys : transfer function
-        SISO or MIMO object meeting the contract in the module docstring.
-    timepts : array_like or float
-        Times t >= 0 (any order, not necessarily uniform), or a final time (1001 points from 0).
+    sys : system
+        A :class:`~fracpp.Fotf`, :class:`~fracpp.FotfSum`, :class:`~fracpp.TfMatrix` or
+        :class:`~fracpp.FoStateSpace`; a python-control ``TransferFunction`` or ``StateSpace``
+        (continuous-time); a string (parsed by :func:`~fracpp.tf`); a real number (a static
+        gain); or any object meeting the contract in the module docstring.
+    timepts : array_like or float, optional
+        Times t >= 0 (any order, not necessarily uniform), or a final time (1001 points from 0,
+        or ``timepts_num``). When omitted, chosen from the system's dynamics: python-control's
+        rule for integer orders, extended to fractional orders and delays (see
+        ``fracpp.timeresp._default_timepts``: first-sheet poles, the branch cut's 2 % settling
+        time, the delay; 100 to 5000 points). ``T`` is python-control's name for it.
     method : {"auto", "nilt", "dehoog", "solver", "rational"}
         "auto" and "nilt": inverse Laplace on the Weideman-Trefethen hyperbola with the
         first-sheet poles subtracted (exact residues); "dehoog": de Hoog-Knight-Stokes (reference);
@@ -240,53 +468,109 @@ def step_response(sys, timepts, method="auto", nodes=0, tol=1e-8):
         Quadrature nodes of the inverse Laplace methods (0: default, 16 for nilt, 24 for dehoog).
     tol : float
         Tolerance for ``success`` against the methods' error estimate.
+    input, output (or input_indices, output_indices) : int or list of int, optional
+        Only the responses from these inputs to these outputs (python-control's keywords).
+    squeeze : bool, optional
+        As python-control: None squeezes SISO responses (and a single selected input and
+        output), False keeps (noutputs, ntraces, ntimes), True removes every axis of length 1.
+    timepts_num (or T_num) : int, optional
+        Number of points when ``timepts`` is a final time or omitted.
+    initial_state (or X0) : 0
+        Transfer functions start at rest; a non-zero value raises ValueError (use
+        :meth:`FoStateSpace.forced_response`).
 
     Returns
     -------
     TimeResponse
-        ``outputs`` of shape (ntimes,) for SISO and (noutputs, ninputs, ntimes) for MIMO. At t = 0
-        (or t = L) the value is the limit from the right, lim s G(s)/s as s -> inf (initial value
-        theorem): 0 for strictly proper G, b/a for biproper G.
+        ``outputs`` of shape (ntimes,) for SISO and (noutputs, ninputs, ntimes) for MIMO;
+        ``inputs`` the unit steps. At t = 0 (or t = L) the value is the limit from the right,
+        lim s G(s)/s as s -> inf (initial value theorem): 0 for strictly proper G, b/a for
+        biproper G.
 
     Raises
     ------
     ValueError
         Empty, non-finite or negative times; a non-proper system whose step response contains a
-        distribution at t = 0 (numerator order >= denominator order + 1); unknown method.
+        distribution at t = 0 (numerator order >= denominator order + 1); unknown method; a
+        discrete-time python-control system.
 
     Examples
     --------
     >>> t, y = fracpp.step_response(G, np.arange(0, 10.001, 0.05))
+    >>> r = fracpp.step_response(control.tf([1], [1, 2, 1]))    # time vector as python-control
     """
+    sys = _select(_system(sys), _alias(input, input_indices, "input"), _alias(output, output_indices, "output"))
+    _zero_initial_state(initial_state, X0)
+    t = _times(sys, timepts, T, timepts_num, T_num, True)
+    nodes, tol = _quadrature(nodes, tol)
     if isinstance(sys, FoStateSpace):
-        return sys.step_response(_state_space_times(timepts), **_state_space_method(method))
-    return _response(sys, time_vector(timepts), "step", response_method(method), nodes, tol)
+        r = sys.step_response(_state_space_times(t), **_state_space_method(method))
+    else:
+        r = _response(sys, t, "step", response_method(method), nodes, tol)
+    return _squeezed(r, squeeze)
 
 
-def impulse_response(sys, timepts, method="auto", nodes=0, tol=1e-8):
+def _alias(value, alias, name):
+    if alias is not None:
+        if value is not None:
+            raise ValueError(f"give {name} or {name}_indices, not both")
+        return alias
+    return value
+
+
+def impulse_response(sys, timepts=None, method="auto", nodes=0, tol=1e-8, *, T=None, input=None, output=None,
+                     input_indices=None, output_indices=None, squeeze=None, timepts_num=None, T_num=None,
+                     initial_state=None, X0=None):
     """Impulse response (inverse Laplace transform of G(s)); parameters as :func:`step_response`.
 
     At t = 0 the value is lim s G(s) as s -> inf: 0 when the relative order exceeds 1, b/a when it
-    is 1, inf when it is below 1 (e.g. 1/sqrt(s) gives 1/sqrt(pi t)). A biproper G returns the
-    regular part for t > 0 (its D delta(t) term is not representable by samples); an improper G
-    raises ValueError. Methods "solver"/"rational" are not available for impulses.
+    is 1, inf when it is below 1 (e.g. 1/sqrt(s) gives 1/sqrt(pi t)). Methods "solver"/"rational"
+    are not available for impulses; an improper G raises ValueError.
+
+    The Dirac term. A biproper G (relative order 0, ``D = lim G(s) != 0`` as s -> inf, e.g.
+    ``(s + 2)/(s + 1) = 1 + 1/(s + 1)``) has the impulse response ``D delta(t - L) + g(t)``. The
+    samples are the regular part g(t) only (for t = L its limit from the right, ``g(0+) = 1`` in
+    the example), as python-control does; unlike python-control, which only warns, the weight D
+    of the left-out Dirac term is returned in ``direct_feedthrough`` (a float for SISO, an
+    (noutputs, ninputs) array for MIMO) and named in ``message``. Integrating the samples
+    therefore gives the step response minus D.
     """
+    sys = _select(_system(sys), _alias(input, input_indices, "input"), _alias(output, output_indices, "output"))
+    _zero_initial_state(initial_state, X0)
+    t = _times(sys, timepts, T, timepts_num, T_num, False)
+    nodes, tol = _quadrature(nodes, tol)
     if isinstance(sys, FoStateSpace):
         # C (s^alpha I - A)^-1 B + D inverted as a transfer function (exact in s^alpha).
         sys = sys.to_tf()
-    return _response(sys, time_vector(timepts), "impulse", response_method(method), nodes, tol)
+    mimo = _is_mimo(sys)
+    elements = _elements(sys)
+    d = np.array([_feedthrough(g) for g in elements])
+    if np.any(d != 0):
+        # The regular part (G - D) exp(-L s), so that the sample at t = L is g(L+), not inf.
+        regular = [(g.without_delay() - dk).with_delay(g.delay) if dk != 0 and isinstance(g, Fotf) else g
+                   for g, dk in zip(elements, d)]
+        sys = TfMatrix([regular[i * sys.ninputs:(i + 1) * sys.ninputs] for i in range(sys.noutputs)]) \
+            if mimo else regular[0]
+    r = _response(sys, t, "impulse", response_method(method), nodes, tol)
+    r.direct_feedthrough = d.reshape(sys.noutputs, sys.ninputs) if mimo else float(d[0])
+    if np.any(d != 0):
+        r.message += ("; the samples leave out the Dirac term D delta(t - L) of this biproper system, D = "
+                      f"{np.array2string(d, precision=6) if mimo else f'{d[0]:.6g}'} (see direct_feedthrough)")
+    return _squeezed(r, squeeze)
 
 
-def forced_response(sys, timepts, inputs, method="auto", nodes=0, tol=1e-8):
+def forced_response(sys, timepts=None, inputs=None, method="auto", nodes=0, tol=1e-8, *, T=None, U=None,
+                    squeeze=None, initial_state=None, X0=None):
     """Response to arbitrary input samples (zero initial state), linearly interpolated.
 
     Parameters
     ----------
-    sys : transfer function
-        SISO, or MIMO with ``inputs`` of shape (ninputs, ntimes).
-    timepts : array_like
+    sys : system
+        SISO, or MIMO with ``inputs`` of shape (ninputs, ntimes); any form
+        :func:`step_response` takes (strings, numbers, python-control systems too).
+    timepts (or T) : array_like
         Uniformly spaced, strictly increasing times; timepts[0] is when the input starts.
-    inputs : array_like
+    inputs (or U) : array_like
         Input samples, shape (ntimes,) or (ninputs, ntimes).
     method : {"auto", "nilt", "dehoog", "solver", "rational"}
         "auto"/"nilt": y = u0 S(t) + sum_k dm_k R(t - t_k) with the step and ramp responses S and R
@@ -295,24 +579,186 @@ def forced_response(sys, timepts, inputs, method="auto", nodes=0, tol=1e-8):
         so more accurate than any time-stepping solver at the same dt, and delays stay exact.
         "solver": FractionalStepper on the controllable canonical pseudo state space in s^q
         (commensurate, delay-free); "rational": Oustaloup + CVODE on it.
+    squeeze : bool, optional
+        As :func:`step_response`.
 
     Returns
     -------
     TimeResponse
         outputs (ntimes,) for SISO, (noutputs, ntimes) for MIMO; inputs as given.
     """
+    if T is not None:
+        if timepts is not None:
+            raise ValueError("give timepts or T (its python-control name), not both")
+        timepts = T
+    if U is not None:
+        if inputs is not None:
+            raise ValueError("give inputs or U (its python-control name), not both")
+        inputs = U
+    if timepts is None or inputs is None:
+        raise ValueError("forced_response needs timepts and inputs")
+    sys = _system(sys)
     if isinstance(sys, FoStateSpace):
-        return sys.forced_response(_state_space_times(timepts), inputs, **_state_space_method(method))
+        x0 = initial_state if X0 is None else X0
+        return _squeezed(sys.forced_response(_state_space_times(timepts), inputs, x0,
+                                             **_state_space_method(method)), squeeze)
+    _zero_initial_state(initial_state, X0)
     t = time_vector(timepts)
     method = response_method(method)
-    u = np.asarray(inputs, dtype=float)
+    nodes, tol = _quadrature(nodes, tol)
+    try:
+        u = np.asarray(inputs, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"inputs must be an array of real samples, got {inputs!r:.60}") from None
     ni = sys.ninputs if _is_mimo(sys) else 1
     u2 = u.reshape(1, -1) if u.ndim == 1 else u
     if u2.ndim != 2 or u2.shape != (ni, t.size):
         raise ValueError(f"inputs must have shape ({ni}, {t.size}) (or ({t.size},) for one input), got {u.shape}")
     r = _response(sys, t, "forced", method, nodes, tol, u2)
     r.inputs = u
-    return r
+    return _squeezed(r, squeeze)
+
+
+@dataclass(frozen=True)
+class StepInfo:
+    """Step-response characteristics, as python-control's ``step_info`` (which returns a dict
+    with the CamelCase keys; ``info["RiseTime"]`` works here too).
+
+    ``rise_time`` (from ``RiseTimeLimits[0]`` to ``[1]`` of the steady-state value, 10-90 % by
+    default), ``settling_time`` (entering the ``SettlingTimeThreshold`` band, 2 %, for good),
+    ``settling_min`` / ``settling_max`` (extremes after the rise), ``overshoot`` and
+    ``undershoot`` (percent of the steady-state value), ``peak`` (largest |y|), ``peak_time``
+    (its first time), ``steady_state_value``. As python-control, values are read at the samples
+    (no interpolation), so they are as fine as the time grid; a steady state that is not finite
+    gives nan metrics (peak inf).
+    """
+
+    rise_time: float
+    settling_time: float
+    settling_min: float
+    settling_max: float
+    overshoot: float
+    undershoot: float
+    peak: float
+    peak_time: float
+    steady_state_value: float
+
+    _KEYS = {"RiseTime": "rise_time", "SettlingTime": "settling_time", "SettlingMin": "settling_min",
+             "SettlingMax": "settling_max", "Overshoot": "overshoot", "Undershoot": "undershoot",
+             "Peak": "peak", "PeakTime": "peak_time", "SteadyStateValue": "steady_state_value"}
+
+    def __getitem__(self, key):
+        if key not in self._KEYS:
+            raise KeyError(key)
+        return getattr(self, self._KEYS[key])
+
+    def keys(self):
+        return self._KEYS.keys()
+
+    def items(self):
+        return [(k, self[k]) for k in self._KEYS]
+
+
+def _step_info_one(t, y, yinf, settling, limits):
+    nan = float("nan")
+    if not np.isfinite(yinf):
+        return StepInfo(nan, nan, nan, nan, nan, nan, float("inf"), float("inf"), nan)
+    sgn = np.sign(yinf)
+    lower = np.nonzero(sgn * (y - limits[0] * yinf) >= 0)[0]
+    upper = np.nonzero(sgn * (y - limits[1] * yinf) >= 0)[0]
+    rise = float(t[upper[0]] - t[lower[0]]) if lower.size and upper.size else nan
+    ku = upper[0] if upper.size else y.size
+    with np.errstate(divide="ignore", invalid="ignore"):
+        outside = np.nonzero(~(np.abs(y / yinf - 1) < settling))[0]
+    settled = 0 if outside.size == 0 else outside[-1] + 1
+    settling_time = float(t[settled]) if settled < t.size else nan
+    tail = y[ku:]
+    smin = float(min(tail.min(), yinf)) if tail.size else nan
+    smax = float(max(tail.max(), yinf)) if tail.size else nan
+    dy = abs(float((sgn * y).max())) - abs(yinf)
+    overshoot = float(abs(100.0 * dy / yinf)) if dy > 0 and yinf != 0 else 0.0
+    kus = int(np.argmin(sgn * y))
+    undershoot = float(-100.0 * y[kus] / yinf) if sgn * y[kus] < 0 else 0.0
+    kp = int(np.argmax(np.abs(y)))
+    return StepInfo(rise, settling_time, smin, smax, overshoot, undershoot, float(abs(y[kp])), float(t[kp]),
+                    float(yinf))
+
+
+def step_info(sys_or_response, timepts=None, *, T=None, final_output=None, yfinal=None,
+              SettlingTimeThreshold=0.02, RiseTimeLimits=(0.1, 0.9), timepts_num=None, T_num=None):
+    """Step-response characteristics (rise, settling, overshoot, undershoot, peak), as
+    python-control's ``step_info``.
+
+    Parameters
+    ----------
+    sys_or_response : system, TimeResponse or array_like
+        A system (any form :func:`step_response` takes: its step response is computed on
+        ``timepts``, or on the default time vector), the :class:`TimeResponse` of a step
+        response, or step-response samples (then ``timepts`` is required).
+    timepts (or T) : array_like or float, optional
+    final_output (or yfinal) : float or array_like, optional
+        Steady-state value(s); default the DC gain of a system, the last sample of data.
+    SettlingTimeThreshold : float
+        Relative band for the settling time (default 0.02).
+    RiseTimeLimits : (float, float)
+        Fractions of the steady state between which the rise time is measured (default 10-90 %).
+
+    Returns
+    -------
+    StepInfo, or for MIMO a list (outputs) of lists (inputs) of StepInfo
+    """
+    settling = real(SettlingTimeThreshold, "SettlingTimeThreshold", finite=True)
+    if not 0 < settling < 1:
+        raise ValueError(f"SettlingTimeThreshold must be in (0, 1), got {settling}")
+    try:
+        limits = tuple(real(v, "RiseTimeLimits", finite=True) for v in RiseTimeLimits)
+    except TypeError:
+        raise ValueError(f"RiseTimeLimits must be two fractions (lower, upper), got {RiseTimeLimits!r}") from None
+    if len(limits) != 2 or not 0 <= limits[0] < limits[1] <= 1:
+        raise ValueError(f"RiseTimeLimits must satisfy 0 <= lower < upper <= 1, got {RiseTimeLimits!r}")
+    yfin = final_output if yfinal is None else yfinal
+    if T is not None:
+        if timepts is not None:
+            raise ValueError("give timepts or T (its python-control name), not both")
+        timepts = T
+    if isinstance(sys_or_response, TimeResponse):
+        r = sys_or_response
+        if r.ntraces == 0:
+            raise ValueError("step_info needs a step response (this TimeResponse has no step traces)")
+        t, y = np.asarray(r.time, dtype=float), r(squeeze=False).outputs
+        siso = r.issiso
+        yinf = y[:, :, -1] if yfin is None else np.broadcast_to(np.asarray(yfin, dtype=float), y.shape[:2])
+    elif isinstance(sys_or_response, (np.ndarray, list, tuple)):
+        y = np.asarray(sys_or_response, dtype=float)
+        if timepts is None:
+            raise ValueError("step_info of response data needs timepts (a matching time vector)")
+        t = np.asarray(timepts, dtype=float).reshape(-1)
+        siso = y.ndim == 1 or (y.ndim == 2 and y.shape[0] == 1)
+        y = y.reshape(1, 1, -1) if siso else y
+        if y.ndim != 3 or y.shape[2] != t.size:
+            raise ValueError(f"response data must have shape (ntimes,) or (noutputs, ninputs, ntimes) matching "
+                             f"timepts ({t.size} times), got {np.shape(sys_or_response)}")
+        yinf = y[:, :, -1] if yfin is None else np.broadcast_to(np.asarray(yfin, dtype=float), y.shape[:2])
+    else:
+        sys = _system(sys_or_response)
+        r = step_response(sys, timepts, timepts_num=timepts_num, T_num=T_num, squeeze=False)
+        t, y = np.asarray(r.time, dtype=float), r.outputs
+        siso = r.issiso
+        if yfin is None:
+            yinf = np.array([_dc(g) for g in _elements(sys)]).reshape(y.shape[:2])
+        else:
+            yinf = np.broadcast_to(np.asarray(yfin, dtype=float), y.shape[:2])
+    out = [[_step_info_one(t, y[i, j], float(yinf[i, j]), settling, limits) for j in range(y.shape[1])]
+           for i in range(y.shape[0])]
+    return out[0][0] if siso else out
+
+
+def _dc(g):
+    if isinstance(g, FotfSum):
+        return float(sum(h.dcgain() for h in g.terms))
+    if hasattr(g, "dcgain"):
+        return float(g.dcgain())
+    return float(np.real(g(np.array([1e-12j]))[0]))
 
 
 def _first_crossing(t, y, level):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._validate import integer, vector
 from .lti import FotfSum, _as_fotf, frequency_response, root_locus_data
 from .mimo import rga
 
@@ -39,31 +40,76 @@ def _default_omega(sys):
     return np.logspace(np.log10(lo) - 3, np.log10(hi) + 3, 1000)
 
 
-def bode_plot(sys, omega=None, ax=None, dB=True, deg=True, **kwargs):
+def _bode_omega(sys, omega, omega_limits, omega_num, Hz):
+    """The frequencies in rad/s: ``omega`` as given (a two-element list is limits, as in
+    python-control), ``omega_limits`` (in Hz when ``Hz``), or the default band."""
+    if omega is not None and omega_limits is None and np.ndim(omega) == 1 and len(omega) == 2:
+        omega_limits, omega = omega, None
+    if omega is not None:
+        if omega_limits is not None:
+            raise ValueError("give omega or omega_limits, not both")
+        return vector(omega, "omega", finite=True)
+    num = 1000 if omega_num is None else integer(omega_num, "omega_num", 2)
+    if omega_limits is None:
+        w = _default_omega(sys)
+        return w if omega_num is None else np.logspace(np.log10(w[0]), np.log10(w[-1]), num)
+    lim = vector(omega_limits, "omega_limits", size=2, finite=True)
+    if not 0 < lim[0] < lim[1]:
+        raise ValueError(f"omega_limits must be (low, high) with 0 < low < high, got {list(lim)}")
+    if Hz:
+        lim = 2 * np.pi * lim
+    return np.logspace(np.log10(lim[0]), np.log10(lim[1]), num)
+
+
+def bode_plot(sys, omega=None, ax=None, dB=True, deg=True, *, omega_limits=None, omega_num=None, Hz=False,
+              plot=True, **kwargs):
     """Bode magnitude and phase (unwrapped) of ``sys``.
 
     Parameters
     ----------
+    sys : system
+        A Fotf or FotfSum, a SISO python-control ``TransferFunction`` / ``StateSpace``, a string
+        or a number.
     omega : array_like, optional
-        Frequencies in rad/s (default: six decades around the corner frequencies).
+        Frequencies in rad/s (default: six decades around the corner frequencies); a list of
+        two values is ``omega_limits``, as in python-control.
+    omega_limits : (float, float), optional
+        Frequency band, in Hz when ``Hz`` else rad/s, sampled by ``omega_num`` (default 1000)
+        log-spaced points.
+    Hz : bool
+        Frequency axis (and ``omega_limits``) in Hz.
+    dB, deg : bool
+        Magnitude in dB (else absolute), phase in degrees (else radians).
+    plot : bool
+        False returns the data without drawing.
     ax : (Axes, Axes), optional
         Magnitude and phase axes; a new figure if omitted.
 
     Returns
     -------
     (Axes, Axes)
+        The magnitude and phase axes; with ``plot=False`` the
+        :class:`~fracpp.FrequencyResponse` ``magnitude, phase, omega`` (absolute magnitude,
+        phase in radians, omega in rad/s, as python-control's ``plot=False``).
     """
     sys = _system(sys)
-    w = _default_omega(sys) if omega is None else np.asarray(omega, dtype=float)
-    mag, phase, w = frequency_response(sys, w)
+    w = _bode_omega(sys, omega, omega_limits, omega_num, Hz)
+    response = frequency_response(sys, w)
+    if not plot:
+        return response
+    mag, phase, w = response
     if ax is None:
         _, ax = _plt().subplots(2, 1, sharex=True)
     ax_mag, ax_phase = ax
-    ax_mag.semilogx(w, 20 * np.log10(mag) if dB else mag, **kwargs)
-    ax_phase.semilogx(w, np.degrees(phase) if deg else phase, **kwargs)
+    f = w / (2 * np.pi) if Hz else w
+    with np.errstate(divide="ignore"):
+        ax_mag.semilogx(f, 20 * np.log10(mag) if dB else mag, **kwargs)
+    ax_phase.semilogx(f, np.degrees(phase) if deg else phase, **kwargs)
+    if not dB:
+        ax_mag.set_yscale("log")
     ax_mag.set_ylabel("Magnitude (dB)" if dB else "Magnitude")
     ax_phase.set_ylabel("Phase (deg)" if deg else "Phase (rad)")
-    ax_phase.set_xlabel("Frequency (rad/s)")
+    ax_phase.set_xlabel("Frequency (Hz)" if Hz else "Frequency (rad/s)")
     for a in ax:
         a.grid(True, which="both", alpha=0.3)
     return ax_mag, ax_phase

@@ -149,19 +149,27 @@ def _bandwidth(g):
 
 
 def _cut_modes(g, is_step):
-    """The branch-cut part of a non-integer-order response (algebraic, not exponential): from the
-    response itself on a log grid of 1e-3 to 1e4 times 1/w_b (w_b from :func:`_bandwidth`), the
-    time after which the step response stays within 2 % of the DC gain (at most 1e4 / w_b);
-    without a finite non-zero DC gain, 10 / w_b. Sampled 25 times per 2 pi / w_b."""
+    """The branch-cut part of a non-integer-order response (algebraic, not exponential), from the
+    step response itself on a log grid of 1e-3 to 1e4 times 1/w_b (w_b from :func:`_bandwidth`):
+    the time after which it stays within 2 % of the DC gain, but at most 200 t_50 (t_50: the time
+    it reaches half of it, interpolated in log t), since a t^-alpha tail can take many decades to
+    settle and the rise must keep 25 of at most 5000 samples; sampled at
+    min(t_50 / 25, 2 pi / (25 w_b)). Without a finite non-zero DC gain: 10 / w_b."""
     wb = _bandwidth(g)
     k0 = g.dcgain()
-    t_settle = 10.0 / wb
-    if np.isfinite(k0) and k0 != 0:
-        t = np.geomspace(1e-3, 1e4, 141) / wb
-        y = np.asarray(_core.step_response(g._c, t, "auto", 0, 1e-8).outputs[0])
-        outside = np.nonzero(~(np.abs(y / k0 - 1.0) < 0.02))[0]
-        t_settle = float(t[min(outside[-1] + 1, t.size - 1)]) if outside.size else float(t[0])
-    return [t_settle], [2 * np.pi / 25 / wb]
+    if not (np.isfinite(k0) and k0 != 0):
+        return [10.0 / wb], [2 * np.pi / 25 / wb]
+    t = np.geomspace(1e-3, 1e4, 141) / wb
+    y = np.asarray(_core.step_response(g._c, t, "auto", 0, 1e-8).outputs[0]) / k0
+    outside = np.nonzero(~(np.abs(y - 1.0) < 0.02))[0]
+    t_settle = float(t[min(outside[-1] + 1, t.size - 1)]) if outside.size else float(t[0])
+    half = np.nonzero(y >= 0.5)[0]
+    if half.size == 0 or half[0] == 0:
+        return [t_settle], [2 * np.pi / 25 / wb]
+    k = half[0]
+    lt = np.log(t[k - 1]) + (0.5 - y[k - 1]) * (np.log(t[k]) - np.log(t[k - 1])) / (y[k] - y[k - 1])
+    t50 = float(np.exp(lt))
+    return [min(t_settle, 200 * t50)], [min(t50 / 25, 2 * np.pi / 25 / wb)]
 
 
 def _default_timepts(sys, is_step=True, num=None):
@@ -172,8 +180,9 @@ def _default_timepts(sys, is_step=True, num=None):
       tfinal = log(1000) / |Re p| (5 periods for a pole on the imaginary axis) over the modes
       that matter, dt = min(tfinal / 50, 2 pi / (25 |p|));
     * an element with non-integer orders adds its branch-cut part (``_cut_modes``: the 2 %
-      settling time of the step response, found from the response on a log grid, and 25
-      samples per period at the 3 dB bandwidth);
+      settling time of the step response, found from the response on a log grid, at most 200
+      times its half-rise time t_50; dt = min(t_50 / 25, 2 pi / (25 w_b)), w_b the 3 dB
+      bandwidth);
     * a delay adds itself to tfinal; a pole at 0 multiplies tfinal by 5; a static gain gives
       tfinal 5, dt 0.1, pure integrators tfinal 25, dt 0.5;
     * N = tfinal / dt + 1 points, clipped to [100, 5000], from 0 to the largest tfinal.

@@ -8,6 +8,7 @@ import control
 import matplotlib
 import numpy as np
 import pytest
+import scipy.optimize
 import scipy.special
 
 import fracpp
@@ -164,12 +165,21 @@ def test_default_time_vector_adds_the_delay_and_settles_fractional_responses():
     G = fracpp.tf("exp(-5 s)/(2 s + 1)")
     r = fracpp.step_response(G)
     assert r.time[-1] == pytest.approx(5 + 2 * math.log(1000), rel=1e-12)
-    # 1/(s^0.5 + 1) has no first-sheet pole: the horizon comes from the 2 % settling of
-    # y = 1 - E_{1/2}(-sqrt t) = 1 - exp(t) erfc(sqrt t), whose tail is 1/sqrt(pi t).
+    # 1/(s^0.5 + 1) has no first-sheet pole: y = 1 - E_{1/2}(-sqrt t) = 1 - erfcx(sqrt t),
+    # whose 1/sqrt(pi t) tail settles to 2 % only near t = 800; the horizon is 200 t_50.
     r = fracpp.step_response(fracpp.tf("1/(s^0.5 + 1)"))
-    t_end = r.time[-1]
-    assert 0.98 <= 1 - scipy.special.erfcx(math.sqrt(t_end)) <= 0.985
-    assert 100 <= r.time.size <= 5000
+    t50 = scipy.optimize.brentq(lambda t: scipy.special.erfcx(math.sqrt(t)) - 0.5, 1e-6, 10)
+    assert r.time[-1] == pytest.approx(200 * t50, rel=0.02)
+    assert r.time[1] <= t50 / 25 * 1.02 and 100 <= r.time.size <= 5000
+    np.testing.assert_allclose(r.outputs, 1 - scipy.special.erfcx(np.sqrt(r.time)), atol=1e-9)
+    # The README plant 12.8 exp(-s)/(16.7 s^0.5 + 1): y = 12.8 (1 - erfcx(sqrt(t - 1) / 16.7)),
+    # half-rise at t - 1 = (16.7 x)^2 with erfcx(x) = 0.5; horizon 200 t_50 plus the delay.
+    x = math.sqrt(t50)
+    r = fracpp.step_response(fracpp.tf("12.8*exp(-s)/(16.7*s^0.5 + 1)"))
+    assert r.time[-1] == pytest.approx(200 * (16.7 * x) ** 2 + 1, rel=0.02)
+    tt = np.maximum(r.time - 1, 0)
+    np.testing.assert_allclose(r.outputs, np.where(r.time >= 1, 12.8 * (1 - scipy.special.erfcx(np.sqrt(tt) / 16.7)),
+                                                   0.0), atol=1e-8)
 
 
 def test_python_control_keyword_names():

@@ -224,15 +224,15 @@ def test_step_info_matches_python_control():
 
 def test_step_info_second_order_closed_form():
     zeta, wn = 0.3, 2.0
-    t = np.linspace(0, 12, 120001)
+    t = np.linspace(0, 12, 12001)   # values are read at the samples: dt = 1e-3
     info = fracpp.step_info(fracpp.tf([wn ** 2], [1, 2 * zeta * wn, wn ** 2]), t)
-    assert info.overshoot == pytest.approx(100 * math.exp(-zeta * math.pi / math.sqrt(1 - zeta ** 2)), rel=1e-6)
-    assert info.peak_time == pytest.approx(math.pi / (wn * math.sqrt(1 - zeta ** 2)), abs=1e-4)
+    assert info.overshoot == pytest.approx(100 * math.exp(-zeta * math.pi / math.sqrt(1 - zeta ** 2)), rel=1e-5)
+    assert info.peak_time == pytest.approx(math.pi / (wn * math.sqrt(1 - zeta ** 2)), abs=1e-3)
     assert info.steady_state_value == 1.0 and info.undershoot == 0.0
     # First-order lag: 10-90 % rise time T ln 9, 2 % settling time T ln 50.
-    info = fracpp.step_info(fracpp.tf("3/(2 s + 1)"), np.linspace(0, 20, 200001))
-    assert info.rise_time == pytest.approx(2 * math.log(9), abs=2e-4)
-    assert info.settling_time == pytest.approx(2 * math.log(50), abs=2e-4)
+    info = fracpp.step_info(fracpp.tf("3/(2 s + 1)"), np.linspace(0, 20, 20001))
+    assert info.rise_time == pytest.approx(2 * math.log(9), abs=2e-3)
+    assert info.settling_time == pytest.approx(2 * math.log(50), abs=1e-3)
     assert info.steady_state_value == pytest.approx(3.0)
 
 

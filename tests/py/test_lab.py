@@ -489,3 +489,88 @@ def test_ambient_check_leaves_flagged_readings_out():
     assert r.success, r.message
     assert r.details["mean_c"] == pytest.approx(np.full(4, 22.0))
     assert "1 flagged" in r.message
+
+
+# --- impossible parameters, clipped outputs, unknown keywords (issue 11) --------------------
+
+@pytest.mark.parametrize("kw, word", [
+    (dict(amplitude=1e6), "amplitude"), (dict(amplitude=0.0), "amplitude"),
+    (dict(amplitude=float("nan")), "amplitude"), (dict(duration=-10.0), "duration"),
+    (dict(duration=0.5), "duration"), (dict(pre=-1.0), "pre"), (dict(period=0.0), "period"),
+    (dict(period=float("inf")), "period"), (dict(hold=300.0), "hold"), (dict(input=2), "input"),
+    (dict(duration=1e9, period=1e-3), "samples")])
+def test_step_test_refuses_impossible_parameters(kw, word):
+    board, client, _ = fake_board(speed=50.0)
+    args = dict(input=0, amplitude=80.0, duration=5.0, period=0.5, pre=1.0)
+    args.update(kw)
+    with pytest.raises(ValueError, match=word):
+        ex.step_test(board, **args)
+    assert client.log == []  # refused before anything reached the device
+
+
+@pytest.mark.parametrize("call, word", [
+    (lambda b: ex.ambient_check(b, duration=-5.0), "duration"),
+    (lambda b: ex.ambient_check(b, period=0.0), "period"),
+    (lambda b: ex.ambient_check(b, drift_tolerance=-0.1), "drift_tolerance"),
+    (lambda b: ex.stair_test(b, levels=(40, 300)), "levels"),
+    (lambda b: ex.stair_test(b, dwell=0.0), "dwell"),
+    (lambda b: ex.prbs_test(b, amplitude=200.0, bias=100.0), "bias \\+ amplitude"),
+    (lambda b: ex.prbs_test(b, bit_time=-1.0), "bit_time"),
+    (lambda b: ex.relay_test(b, _relay(amplitude=250.0), u0=-45.0), "relay level"),
+    (lambda b: ex.relay_test(b, _relay(), period=-0.5), "period"),
+    (lambda b: ex.run_open_loop(b, [[0.0, 400.0]]), "output limit")])
+def test_every_template_refuses_impossible_parameters(call, word):
+    board, client, _ = fake_board(speed=50.0)
+    with pytest.raises(ValueError, match=word):
+        call(board)
+    assert client.log == []
+
+
+def _relay(**kw):
+    from fracpp.identify import Relay
+
+    return Relay("hysteresis", hysteresis=0.2, **{"amplitude": 30.0, **kw})
+
+
+def test_ambient_check_on_too_few_samples_gives_no_verdict():
+    # 2 s at 0.5 s: 4 readings per sensor. It used to say "steady" (with a drift of 1.2 degC/min
+    # excused by its own standard error); now it is a failure that says why.
+    board, client, _ = fake_board(speed=50.0)
+    client.x = np.array([-200.0, 0.0])  # a plate still relaxing: drifting
+    r = ex.ambient_check(board, duration=2.0, period=0.5)
+    assert not r.success
+    assert "too few samples for a verdict" in r.message and "at least 10" in r.message
+
+
+class ClippingClient(FakeClient):
+    """A device that applies at most 60 counts although its configuration says 255 (the
+    compile-time envelope of a firmware tightened below the configured limit)."""
+
+    def set_out(self, u1, u2, lease_ms):
+        super().set_out(u1, u2, lease_ms)
+        self.u = np.clip(self.u, -60, 60)
+
+
+def test_step_test_computes_the_gain_with_the_applied_value_and_warns_when_clipped():
+    clock = VirtualClock()
+    client = ClippingClient(clock, speed=50.0)
+    board = lab.Board(client, speed=50.0, clock=clock, sleep=clock.sleep)
+    with pytest.warns(ex.OutputClippedWarning, match="asked for 80 .* applied 60"):
+        r = ex.step_test(board, input=0, amplitude=80.0, duration=60.0, period=0.5, pre=2.0)
+    assert r.success, r.message
+    assert r.details["applied_amplitude"] == 60.0
+    # per applied count: the true static gain K[:, 0] (12 tau after the step), not 60/80 of it
+    assert r.details["gain"] == pytest.approx(FakeClient.K[:, 0], rel=1e-4)
+    assert "the device applied 60" in r.message
+    with pytest.warns(ex.OutputClippedWarning, match="stair 2"):
+        r = ex.stair_test(board, input=1, levels=(50, 100), dwell=10.0, period=0.5)
+    assert r.details["applied_levels"].tolist() == [50.0, 60.0]
+
+
+def test_connect_names_an_unknown_keyword_and_lists_the_accepted_ones():
+    for in_process in (False, True):
+        with pytest.raises(TypeError, match=r"connect\(\) got unknown keyword argument 'bogus'"
+                                            r".*seed, noise, faults, ambient_c, lockstep"):
+            lab.connect("emulator", in_process=in_process, bogus=1)
+    with pytest.raises(ValueError, match="ambient_c.*in_process"):
+        lab.connect("emulator", ambient_c=30.0)

@@ -10,13 +10,16 @@ from ._peltier import (PeltierClient, PeltierCrcError, PeltierEmulator, PeltierE
                        PeltierTimeoutError, PeltierVersionError)
 from .loop import OVERRUN_POLICIES, LoopOverrunError, LoopStats, RealTimeLoop  # noqa: F401
 from .historian import COLUMNS, Historian, load_run  # noqa: F401
-from .board import Board, Channel, NoPortError, connect, find_ports  # noqa: F401
+from .board import (Board, Channel, ClockRateWarning, NoPortError, check_clock,  # noqa: F401
+                    connect, find_ports)
 from . import experiments, plotting  # noqa: F401
-from .experiments import (ExperimentResult, ambient_check, prbs_sequence, prbs_test,  # noqa: F401
-                          relay_test, run_open_loop, stair_test, step_test)
+from .experiments import (ExperimentResult, OutputClippedWarning, ambient_check,  # noqa: F401
+                          prbs_sequence, prbs_test, relay_test, run_open_loop, stair_test,
+                          step_test)
 from .plotting import LivePlot  # noqa: F401
 
-__all__ = ["connect", "find_ports", "Board", "Channel", "NoPortError",
+__all__ = ["connect", "find_ports", "Board", "Channel", "NoPortError", "ClockRateWarning",
+           "check_clock", "OutputClippedWarning",
            "RealTimeLoop", "LoopStats", "LoopOverrunError", "OVERRUN_POLICIES",
            "Historian", "load_run", "COLUMNS",
            "ExperimentResult", "run_open_loop", "ambient_check", "step_test", "stair_test",

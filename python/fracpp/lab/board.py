@@ -24,7 +24,8 @@ from . import _peltier
 from .historian import Historian
 from .loop import RealTimeLoop
 
-__all__ = ["connect", "find_ports", "Board", "Channel", "NoPortError", "SUPPORTED_FIRMWARE_MAJOR"]
+__all__ = ["connect", "find_ports", "Board", "Channel", "NoPortError", "ClockRateWarning",
+           "check_clock", "SUPPORTED_FIRMWARE_MAJOR"]
 
 SUPPORTED_FIRMWARE_MAJOR = 1
 PORT_ENV = "FRACPP_PORT"
@@ -32,6 +33,37 @@ PORT_ENV = "FRACPP_PORT"
 
 class NoPortError(_peltier.PeltierError):
     """No serial port was given and none was found."""
+
+
+class ClockRateWarning(UserWarning):
+    """The device clock does not run at the ``speed`` the host was given (an emulator started
+    with another ``--speed``): every period and timeout of the host would be off by the ratio."""
+
+
+def check_clock(board, seconds=0.3, rtol=0.25):
+    """Measure the device clock against the host's over ``seconds`` of host time.
+
+    Returns the measured rate (device seconds per host second; NaN when the device restarted in
+    between) and warns with :class:`ClockRateWarning`, naming both rates, when it differs from
+    ``board.speed`` by more than ``rtol``.
+    """
+    s0 = board.sample()
+    w0 = board.clock()
+    board.sleep(seconds)
+    s1 = board.sample()
+    w1 = board.clock()
+    d_dev = (int(s1.device_time_ms) - int(s0.device_time_ms)) / 1000.0
+    if not (w1 > w0 and d_dev > 0):
+        return math.nan
+    rate = d_dev / (w1 - w0)
+    if abs(rate / board.speed - 1.0) > rtol:
+        import warnings
+
+        warnings.warn(f"the device clock runs {rate:.3g} times the wall clock, but the host was "
+                      f"given speed={board.speed:g}: pass speed={rate:.3g} (the --speed of the "
+                      "emulator behind the port), else every period and timeout is off by "
+                      f"{rate / board.speed:.3g}x", ClockRateWarning, stacklevel=3)
+    return rate
 
 
 def find_ports():
@@ -176,8 +208,27 @@ class InProcessEmulator:
         return 0
 
 
+#: Keywords of :func:`connect` for the emulator: every one, and those of the in-process one only.
+EMULATOR_OPTIONS = ("seed", "noise", "faults", "ambient_c", "lockstep")
+IN_PROCESS_OPTIONS = ("ambient_c", "lockstep")
+
+
+def _check_emulator_options(options, port, in_process):
+    """Unknown keywords name themselves and the accepted ones (they used to reach an internal
+    class as its TypeError)."""
+    unknown = sorted(set(options) - set(EMULATOR_OPTIONS))
+    if unknown:
+        raise TypeError(
+            f"connect() got unknown keyword argument{'s' if len(unknown) > 1 else ''} "
+            f"{', '.join(repr(k) for k in unknown)}; it accepts port, speed, baud, timeout, "
+            f"retries, boot_wait, in_process and, for port='emulator', "
+            f"{', '.join(EMULATOR_OPTIONS)} ({' and '.join(IN_PROCESS_OPTIONS)} with in_process=True)")
+    if port == "emulator" and not in_process and "ambient_c" in options:
+        raise ValueError("emulator option 'ambient_c' needs in_process=True")
+
+
 def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wait=None,
-            in_process=False, **emulator_options):
+            in_process=False, clock_check=0.3, **emulator_options):
     """Open the board (or start the emulator), handshake, and return a :class:`Board`.
 
     Parameters
@@ -196,6 +247,10 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
     in_process : bool
         Emulator only: run ``PeltierEmulator`` in a thread of this process instead of the
         ``fracpp-peltier-emu`` subprocess (then ``board.true_model()`` is available).
+    clock_check : float
+        For a port (not an emulator started here): host seconds over which the device clock is
+        compared with ``speed`` at connect (:func:`check_clock`; a :class:`ClockRateWarning`
+        names both rates when they differ by more than 25 %). 0 skips the check.
     **emulator_options
         ``seed``, ``noise``, ``faults`` (dict of fault-injection settings; ``ambient_c`` and
         ``lockstep`` in process) for the emulator. ``lockstep=True``: the device clock advances
@@ -210,6 +265,8 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
 
     Raises
     ------
+    TypeError
+        An unknown keyword (the message lists the accepted ones).
     ValueError
         Bad arguments. :class:`NoPortError` when no port is found.
         ``PeltierVersionError`` when the firmware/protocol is not supported.
@@ -217,6 +274,7 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
     speed = float(speed)
     if not (math.isfinite(speed) and speed > 0):
         raise ValueError(f"speed must be a finite factor > 0, got {speed}")
+    _check_emulator_options(emulator_options, port, in_process)
     emu = None
     lockstep = bool(emulator_options.pop("lockstep", False))
     if lockstep and not (port == "emulator" and in_process):
@@ -250,7 +308,13 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
     try:
         if lockstep:
             return Board(client, speed=speed, emulator=emu, clock=emu.clock, sleep=emu.sleep)
-        return Board(client, speed=speed, emulator=emu)
+        board = Board(client, speed=speed, emulator=emu)
+        clock_check = float(clock_check)
+        if not (math.isfinite(clock_check) and clock_check >= 0):
+            raise ValueError(f"clock_check must be >= 0 (s), got {clock_check}")
+        if emu is None and clock_check > 0:
+            check_clock(board, clock_check)
+        return board
     except BaseException:
         client.close()
         if emu is not None:

@@ -1,24 +1,106 @@
 """The ``fracpp`` command line (``python -m fracpp``).
 
+    fracpp --version
     fracpp demo [--out out]                       showcase + the section-7.1 lab workflow
-    fracpp lab diagnose [--port P]                ports, handshake, latency, counters, polarity
+    fracpp lab diagnose [--port P]                ports, handshake, latency, counters, polarity,
+                                                  and a verdict line
     fracpp lab emulator [--speed F] ...           run the Peltier emulator in the foreground
     fracpp lab ambient|step|relay [--port P] ...  experiments, recorded under --out
 
-``--port emulator`` runs any lab command against a freshly started emulator.
+``--port emulator`` runs any lab command against a freshly started emulator (``--lockstep``: in
+this process, its clock in lockstep with the host). Times are device seconds, outputs PWM
+counts, temperatures degC. Exit codes: 0 ok, 1 a failed experiment or an operational error
+(one line on stderr), 2 a usage error, 130 interrupted.
 """
 from __future__ import annotations
 
 import argparse
+import math
 import subprocess
 import sys
 import time
+import warnings
 
 import numpy as np
 
 
+#: Device seconds at u0 before ``lab relay`` starts (the workflow's, DEFAULT_RELAY): without
+#: it the relay's baseline is the plate heating from rest, whose spread sets the threshold of the
+#: gain-direction detection (2.4 degC) beyond anything the relay then moves.
+DEFAULT_PRECONDITION = 300.0
+
+
+class _Formatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
+    """The module docstring as written, and every option's default in its help."""
+
+
+class CliError(Exception):
+    """An operational error: printed as one line on stderr, exit code 1."""
+
+
+def _positive(text):
+    """argparse type: a finite number > 0."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+    return v
+
+
+def _nonnegative(text):
+    """argparse type: a finite number >= 0."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not (math.isfinite(v) and v >= 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
+    return v
+
+
+def _finite(text):
+    """argparse type: a finite number."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return v
+
+
+def _count(text):
+    """argparse type: an integer >= 1."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {text!r}")
+    return v
+
+
+def _fault(text):
+    """argparse type: one KEY=VALUE fault of the emulator (fracpp.lab.emulator.parse_fault)."""
+    from .lab.emulator import parse_fault
+
+    return parse_fault(text)
+
+
 class Progress:
     """A one-line progress bar on stderr, redrawn at most every ``interval`` seconds."""
+
+    _open = None  # the bar whose line is not finished yet
+
+    @classmethod
+    def end_line(cls):
+        """Finish an open bar's line (before a warning or an error is printed)."""
+        bar, cls._open = cls._open, None
+        if bar is not None:
+            bar.stream.write("\n")
+            bar.stream.flush()
 
     def __init__(self, label, stream=None, interval=0.2, width=30):
         self.label = label
@@ -39,33 +121,44 @@ class Progress:
         self.stream.write(f"\r{self.label} [{bar:<{self.width}}] {100 * frac:5.1f}% {text}")
         if done >= total:
             self.stream.write("\n")
+            Progress._open = None
+        else:
+            Progress._open = self
         self.stream.flush()
 
 
 def _add_connection(p):
+    from .lab.emulator import FAULT_KEYS
+
     p.add_argument("--port", default=None,
-                   help="serial port, or 'emulator' (default: $FRACPP_PORT or auto-detect)")
-    p.add_argument("--speed", type=float, default=None,
-                   help="emulator time factor (default 1 for a board, 20 for the emulator)")
-    p.add_argument("--seed", type=int, default=0, help="emulator seed")
-    p.add_argument("--fault", action="append", default=[], metavar="KEY=VALUE",
-                   help="emulator fault injection (repeatable)")
+                   help="serial port (a device path), or 'emulator' to start one; None: "
+                        "$FRACPP_PORT, else the first board found")
+    p.add_argument("--speed", type=_positive, default=None,
+                   help="device time / wall time (factor > 0); None: 1 for a port, 20 for "
+                        "--port emulator. For a port it must be the --speed of the emulator "
+                        "behind it (checked against the device clock at connect)")
+    p.add_argument("--seed", type=int, default=0, help="emulator seed (integer)")
+    p.add_argument("--fault", type=_fault, action="append", default=[], metavar="KEY=VALUE",
+                   help="emulator fault injection, repeatable; KEY one of "
+                        + ", ".join(FAULT_KEYS) + " (see fracpp-peltier-emu --help for units)")
+    p.add_argument("--lockstep", action="store_true",
+                   help="--port emulator only: run the emulator in this process, its clock in "
+                        "lockstep with the host (reproducible for a seed, as fast as the host "
+                        "goes, no real time)")
 
 
 def _connect(args):
     from . import lab
 
     if args.port == "emulator":
-        faults = {}
-        for item in args.fault:
-            key, _, value = item.partition("=")
-            if not value:
-                raise SystemExit(f"--fault needs KEY=VALUE, got {item!r}")
-            faults[key] = value
         speed = 20.0 if args.speed is None else args.speed
-        return lab.connect("emulator", speed=speed, seed=args.seed, faults=faults)
+        extra = dict(in_process=True, lockstep=True) if args.lockstep else {}
+        return lab.connect("emulator", speed=speed, seed=args.seed, faults=dict(args.fault),
+                           **extra)
     if args.fault:
-        raise SystemExit("--fault only applies to --port emulator")
+        raise CliError("--fault only applies to --port emulator")
+    if args.lockstep:
+        raise CliError("--lockstep only applies to --port emulator")
     return lab.connect(args.port, speed=1.0 if args.speed is None else args.speed)
 
 
@@ -83,61 +176,102 @@ def _histogram_lines(hist, width=40):
     return lines
 
 
+def _read_all_sensors(board, timeout=3.0):
+    """A sample in which every sensor has been read (right after boot some have not: their
+    flags lack "ok"), waiting up to ``timeout`` device seconds; else the last sample."""
+    s = board.sample()
+    for _ in range(int(timeout / 0.1)):
+        if all(int(f) & 1 for f in s.sensor_flags):
+            break
+        board.wait(0.1)
+        s = board.sample()
+    return s
+
+
 def _diagnose(args):
     from . import lab
 
     print("serial ports: " + (", ".join(lab.find_ports()) or "(none found)"))
+    problems = []
     with _connect(args) as board:
-        info = board.info
-        print(f"connected {board.port} (speed x{board.speed:g})")
-        for key in ("protocol_version", "firmware", "board_id", "sensor_address", "reset_cause",
-                    "config"):
-            print(f"  {key}: {info.get(key)}")
-        t_host = []
-        for _ in range(args.rounds):
-            t0 = time.perf_counter()
-            board.set_and_read(0, 0)
-            t_host.append(1e3 * (time.perf_counter() - t0))
-        t_host = np.asarray(t_host)
-        print(f"SET_AND_READ round trip over {args.rounds} calls: median {np.median(t_host):.3f} ms,"
-              f" p99 {np.percentile(t_host, 99):.3f} ms, max {t_host.max():.3f} ms")
-        st = board.stats()
-        print("link counters: " + ", ".join(f"{k} {st[k]}" for k in
-                                            ("frames_sent", "frames_received", "crc_errors",
-                                             "decode_errors", "retries", "timeouts", "duplicates")
-                                            if k in st))
-        if "latency_histogram" in st:
-            print("latency histogram (client):")
-            print("\n".join(_histogram_lines(st["latency_histogram"])))
-        s = board.sample()
-        print("temperatures: object " + " ".join(f"{v:.2f}" for v in s.object_c) + " degC, ambient "
-              + " ".join(f"{v:.2f}" for v in s.ambient_c) + f" degC, flags {tuple(s.sensor_flags)},"
-              f" fault bits 0x{int(s.fault_bits):04x}")
-        ok = True
-        if args.polarity > 0:
-            print(f"polarity check: {args.amplitude:g} counts for {args.polarity:g} s on each "
-                  "Peltier")
-            for j in (0, 1):
-                u = np.zeros(2)
-                u[j] = args.amplitude
-                before = np.asarray(board.sample().object_c, dtype=float)
-                board.arm()
-                try:
-                    n = max(int(round(args.polarity / 0.25)), 1)
-                    for _ in board.loop(0.25, ticks=n):
-                        s = board.set_and_read(u[0], u[1], board.lease_for(0.25))
-                finally:
-                    board.safe()
-                dT = np.asarray(s.object_c, dtype=float) - before
-                moved = np.max(np.abs(dT)) > 3 * 0.02
-                ok &= bool(moved) and int(s.applied[j]) == int(u[j])
-                direction = "cools" if dT.mean() < 0 else "heats"
-                print(f"  u{j + 1} = +{args.amplitude:g}: applied {tuple(s.applied)}, dT "
-                      + " ".join(f"{v:+.2f}" for v in dT) + f" degC -> {direction}"
-                      + ("" if moved else " (NO RESPONSE: check the wiring)"))
-                board.wait(args.polarity)
-        print("faults received: " + (str(board.faults()) if board.faults() else "none"))
-    return 0 if ok else 1
+        try:
+            _diagnose_board(args, board, problems)
+        except lab.PeltierError as e:
+            # a device fault or a broken link during the checks is the diagnosis
+            problems.append(f"{type(e).__name__}: {_one_line(e)}")
+    checked = "link, sensors, faults" + (", polarity" if args.polarity > 0 else "")
+    if problems:
+        print(f"verdict: PROBLEM: {'; '.join(problems)}")
+        return 1
+    print(f"verdict: ok ({checked})")
+    return 0
+
+
+def _diagnose_board(args, board, problems):
+    """The checks of ``lab diagnose``; what fails is appended to ``problems``."""
+    info = board.info
+    print(f"connected {board.port} (speed x{board.speed:g})")
+    for key in ("protocol_version", "firmware", "board_id", "sensor_address", "reset_cause",
+                "config"):
+        print(f"  {key}: {info.get(key)}")
+    t_host = []
+    for _ in range(args.rounds):
+        t0 = time.perf_counter()
+        board.set_and_read(0, 0)
+        t_host.append(1e3 * (time.perf_counter() - t0))
+    t_host = np.asarray(t_host)
+    print(f"SET_AND_READ round trip over {args.rounds} calls: median {np.median(t_host):.3f} ms,"
+          f" p99 {np.percentile(t_host, 99):.3f} ms, max {t_host.max():.3f} ms")
+    st = board.stats()
+    print("link counters: " + ", ".join(f"{k} {st[k]}" for k in
+                                        ("frames_sent", "frames_received", "crc_errors",
+                                         "decode_errors", "retries", "timeouts", "duplicates")
+                                        if k in st))
+    if "latency_histogram" in st:
+        print("latency histogram (client):")
+        print("\n".join(_histogram_lines(st["latency_histogram"])))
+    s = _read_all_sensors(board)
+    if any(st.get(k, 0) for k in ("crc_errors", "decode_errors", "timeouts")):
+        problems.append("link errors (" + ", ".join(f"{k} {st[k]}" for k in
+                                                    ("crc_errors", "decode_errors", "timeouts")
+                                                    if st.get(k, 0)) + ")")
+    bad = [k for k, f in enumerate(s.sensor_flags) if not int(f) & 1]
+    if bad:
+        problems.append(f"sensors {bad} not reading (flags {tuple(int(f) for f in s.sensor_flags)})")
+    if int(s.fault_bits):
+        problems.append(f"fault bits 0x{int(s.fault_bits):04x}")
+    print("temperatures: object " + " ".join(f"{v:.2f}" for v in s.object_c) + " degC, ambient "
+          + " ".join(f"{v:.2f}" for v in s.ambient_c) + f" degC, flags {tuple(s.sensor_flags)},"
+          f" fault bits 0x{int(s.fault_bits):04x}")
+    if args.polarity > 0:
+        print(f"polarity check: {args.amplitude:g} counts for {args.polarity:g} s on each "
+              "Peltier")
+        for j in (0, 1):
+            u = np.zeros(2)
+            u[j] = args.amplitude
+            before = np.asarray(_read_all_sensors(board).object_c, dtype=float)
+            board.arm()
+            try:
+                n = max(int(round(args.polarity / 0.25)), 1)
+                for _ in board.loop(0.25, ticks=n):
+                    s = board.set_and_read(u[0], u[1], board.lease_for(0.25))
+            finally:
+                board.safe()
+            dT = np.asarray(s.object_c, dtype=float) - before
+            moved = np.max(np.abs(dT)) > 3 * 0.02
+            if not moved:
+                problems.append(f"no response to u{j + 1}")
+            elif int(s.applied[j]) != int(u[j]):
+                problems.append(f"u{j + 1} applied {int(s.applied[j])} instead of {int(u[j])}")
+            direction = "cools" if dT.mean() < 0 else "heats"
+            print(f"  u{j + 1} = +{args.amplitude:g}: applied {tuple(s.applied)}, dT "
+                  + " ".join(f"{v:+.2f}" for v in dT) + f" degC -> {direction}"
+                  + ("" if moved else " (NO RESPONSE: check the wiring)"))
+            board.wait(args.polarity)
+    faults = board.faults()
+    print("faults received: " + (str(faults) if faults else "none"))
+    if faults:
+        problems.append(f"{len(faults)} fault reports received")
 
 
 def _emulator(args, rest):
@@ -193,6 +327,7 @@ def _held(args, u, n):
 def _relay(args):
     from . import lab
     from .identify import Relay
+    from .lab.report import phase_deg
 
     kw = dict(amplitude=args.amplitude, hysteresis=args.hysteresis)
     if args.kind == "biased":
@@ -207,88 +342,169 @@ def _relay(args):
                               progress=Progress("precondition"))
         r = lab.relay_test(board, relay, input=args.input - 1, output=args.output,
                            period=args.period, hold=args.hold, out=args.out, u0=args.u0,
-                           sign="auto", t_max=args.time_limit)
+                           sign="auto", t_max=args.time_limit, progress=Progress("relay"))
     _print_result(r)
     res = r.details["relay"]
     if res.success:
         print(f"  period {res.period:.4g} s, omega {res.omega:.4g} rad/s, output amplitude "
               f"{res.amplitude:.4g} degC, {res.n_periods} periods")
-        print(f"  G(j omega) = {abs(res.G):.5g} degC/count at {np.degrees(res.phase):.2f} deg "
+        print(f"  G(j omega) = {abs(res.G):.5g} degC/count at {phase_deg(res.G):.2f} deg "
               f"(describing function: {abs(res.df_estimate):.5g} at "
-              f"{np.degrees(np.angle(res.df_estimate)):.2f} deg); Shen's ratio {res.dc_gain:.4g}")
+              f"{phase_deg(res.df_estimate):.2f} deg); Shen's ratio {res.dc_gain:.4g}")
     if args.out and r.time.size:
         print(f"figure: {r.save_png(f'{args.out}/{r.name}.png')}")
     return 0 if r.success else 1
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="fracpp", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as one line on stderr (exit code 2), like the operational errors."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def _parser():
+    from . import __version__
+    from .identify.relay import _KINDS
+
+    parser = _Parser(prog="fracpp", description=__doc__, formatter_class=_Formatter)
+    parser.add_argument("--version", action="version", version=f"fracpp {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    demo = sub.add_parser("demo", help="showcase of fracpp's core and the section-7.1 workflow "
-                          "on the Peltier emulator")
-    demo.add_argument("--out", default="out", help="folder for the report and figures (default: out)")
+    demo = sub.add_parser("demo", formatter_class=_Formatter,
+                          help="showcase of fracpp's core and the section-7.1 workflow on the "
+                               "Peltier emulator")
+    demo.add_argument("--out", default="out", help="folder for the report and figures")
     demo.add_argument("--no-lab", action="store_true", help="only the core showcase")
-    demo.add_argument("--speed", type=float, default=None, help="emulator time factor")
+    demo.add_argument("--speed", type=_positive, default=None,
+                      help="emulator time factor (device s per wall s); None: the demo's choice")
     demo.add_argument("--quick", action="store_true", help="a reduced lab workflow (for tests)")
     demo.add_argument("--lockstep", action="store_true",
                       help="emulator clock in lockstep with the host (reproducible, no real time)")
 
-    labp = sub.add_parser("lab", help="the Peltier board and its emulator")
+    labp = sub.add_parser("lab", formatter_class=_Formatter,
+                          help="the Peltier board and its emulator")
     lsub = labp.add_subparsers(dest="lab_command", required=True)
-    d = lsub.add_parser("diagnose", help="ports, handshake, latency, counters, polarity check")
+    d = lsub.add_parser("diagnose", formatter_class=_Formatter,
+                        help="ports, handshake, latency, counters, polarity check; ends with a "
+                             "verdict line")
     _add_connection(d)
-    d.add_argument("--rounds", type=int, default=200, help="latency round trips (default 200)")
-    d.add_argument("--polarity", type=float, default=10.0,
+    d.add_argument("--rounds", type=_count, default=200, help="latency round trips (count)")
+    d.add_argument("--polarity", type=_nonnegative, default=10.0,
                    help="device seconds per Peltier for the polarity check (0: skip)")
-    d.add_argument("--amplitude", type=float, default=100.0, help="polarity-check PWM counts")
+    d.add_argument("--amplitude", type=_positive, default=100.0,
+                   help="polarity-check output (PWM counts)")
     lsub.add_parser("emulator", help="run fracpp-peltier-emu (options passed through: "
-                    "--speed F --seed N --no-noise --fault KEY=VALUE)", add_help=False)
-    a = lsub.add_parser("ambient", help="steady-state check with the outputs off")
+                    "--speed F --seed N --no-noise --fault KEY=VALUE; see its --help)",
+                    add_help=False)
+    a = lsub.add_parser("ambient", formatter_class=_Formatter,
+                        help="steady-state check with the outputs off")
     _add_connection(a)
-    a.add_argument("--duration", type=float, default=30.0)
-    a.add_argument("--period", type=float, default=0.5)
-    a.add_argument("--out", default=None, help="folder for the CSV record")
-    s = lsub.add_parser("step", help="open-loop step test on one Peltier")
+    a.add_argument("--duration", type=_positive, default=30.0, help="device seconds")
+    a.add_argument("--period", type=_positive, default=0.5, help="sample period (device s)")
+    a.add_argument("--out", default=None, help="folder for the CSV record (None: no record)")
+    s = lsub.add_parser("step", formatter_class=_Formatter,
+                        help="open-loop step test on one Peltier")
     _add_connection(s)
-    s.add_argument("--input", type=int, choices=(1, 2), default=1)
-    s.add_argument("--amplitude", type=float, default=80.0, help="PWM counts")
-    s.add_argument("--duration", type=float, default=120.0, help="device seconds")
-    s.add_argument("--pre", type=float, default=10.0, help="device seconds before the step")
-    s.add_argument("--period", type=float, default=0.5)
-    s.add_argument("--hold", type=float, default=0.0, help="the other input")
-    s.add_argument("--out", default=None, help="folder for the CSV record and PNG")
-    r = lsub.add_parser("relay", help="relay-feedback test on one channel")
+    s.add_argument("--input", type=int, choices=(1, 2), default=1, help="Peltier (u1 or u2)")
+    s.add_argument("--amplitude", type=_finite, default=80.0,
+                   help="step (PWM counts, within the output limit; > 0 cools the plate)")
+    s.add_argument("--duration", type=_positive, default=120.0,
+                   help="device seconds of the step")
+    s.add_argument("--pre", type=_nonnegative, default=10.0,
+                   help="device seconds before the step")
+    s.add_argument("--period", type=_positive, default=0.5, help="sample period (device s)")
+    s.add_argument("--hold", type=_finite, default=0.0, help="the other input (PWM counts)")
+    s.add_argument("--out", default=None, help="folder for the CSV record and PNG (None: none)")
+    r = lsub.add_parser("relay", formatter_class=_Formatter,
+                        help="relay-feedback test on one channel (preconditioned at --u0)")
     _add_connection(r)
-    r.add_argument("--kind", default="hysteresis",
-                   help="relay kind (ideal, biased, fo_integrator, ...; see fracpp.identify.Relay)")
-    r.add_argument("--input", type=int, choices=(1, 2), default=1)
-    r.add_argument("--output", type=int, choices=(0, 1, 2, 3), default=0, help="sensor")
-    r.add_argument("--amplitude", type=float, default=30.0, help="relay amplitude (counts)")
-    r.add_argument("--bias", type=float, default=10.0, help="bias of the biased relay")
-    r.add_argument("--hysteresis", type=float, default=0.5, help="degC")
-    r.add_argument("--alpha", type=float, default=1.2, help="order of the FO integrator")
-    r.add_argument("--period", type=float, default=0.5)
-    r.add_argument("--hold", type=float, default=0.0)
-    r.add_argument("--u0", type=float, default=-45.0,
-                   help="input operating point (default -45: the linear heating branch)")
-    r.add_argument("--precondition", type=float, default=0.0,
-                   help="device seconds at u0 before the relay starts")
-    r.add_argument("--time-limit", type=float, default=600.0, help="device seconds")
-    r.add_argument("--out", default=None)
+    r.add_argument("--kind", default="hysteresis", choices=_KINDS,
+                   help="relay kind (see fracpp.identify.Relay)")
+    r.add_argument("--input", type=int, choices=(1, 2), default=1, help="Peltier (u1 or u2)")
+    r.add_argument("--output", type=int, choices=(0, 1, 2, 3), default=0, help="sensor index")
+    r.add_argument("--amplitude", type=_positive, default=30.0,
+                   help="relay amplitude (PWM counts)")
+    r.add_argument("--bias", type=_finite, default=10.0,
+                   help="bias of the biased relay (PWM counts)")
+    r.add_argument("--hysteresis", type=_nonnegative, default=0.5, help="relay hysteresis (degC)")
+    r.add_argument("--alpha", type=_positive, default=1.2,
+                   help="order of the FO-integrator relay, in (0, 2)")
+    r.add_argument("--period", type=_positive, default=0.5, help="sample period (device s)")
+    r.add_argument("--hold", type=_finite, default=0.0, help="the other input (PWM counts)")
+    r.add_argument("--u0", type=_finite, default=-45.0,
+                   help="input operating point (PWM counts; -45: the linear heating branch)")
+    r.add_argument("--precondition", type=_nonnegative, default=DEFAULT_PRECONDITION,
+                   help="device seconds at u0 before the relay starts, so that it starts near "
+                        "the operating point (0: none; then the relay starts on a plate still "
+                        "moving towards it)")
+    r.add_argument("--time-limit", type=_positive, default=600.0,
+                   help="device seconds of the relay")
+    r.add_argument("--out", default=None, help="folder for the CSV records and PNG (None: none)")
+    return parser
 
+
+def _check_out(args):
+    """An --out folder that can be written (created if needed), before anything runs."""
+    out = getattr(args, "out", None)
+    if out is None:
+        return
+    import os
+    import pathlib
+
+    path = pathlib.Path(out)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise CliError(f"--out {out}: cannot create the folder ({e.strerror or e})") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise CliError(f"--out {out}: the folder is not writable")
+
+
+def _one_line(exc):
+    text = str(exc).strip() or type(exc).__name__
+    return " ".join(text.split())
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):  # noqa: ARG001
+    Progress.end_line()
+    print(f"fracpp: warning: {_one_line(message)}", file=sys.stderr)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit code (0 ok, 1 a failed experiment or an
+    operational error, printed as one line on stderr, 2 a usage error, 130 Ctrl-C)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:2] == ["lab", "emulator"]:
         return _emulator(None, argv[2:])
-    args = parser.parse_args(argv)
-    if args.command == "demo":
-        from .demo import run_demo
+    args = _parser().parse_args(argv)
+    from .lab import ClockRateWarning, OutputClippedWarning, PeltierError
 
-        run_demo(args.out, lab=not args.no_lab, speed=args.speed, quick=args.quick,
-                 lockstep=args.lockstep)
-        return 0
-    handlers = {"diagnose": _diagnose, "ambient": _ambient, "step": _step, "relay": _relay}
-    return handlers[args.lab_command](args)
+    with warnings.catch_warnings():
+        # fracpp's own warnings are for the user at the terminal: one line each, every time
+        for category in (ClockRateWarning, OutputClippedWarning):
+            warnings.filterwarnings("always", category=category)
+        warnings.showwarning = _show_warning
+        try:
+            _check_out(args)
+            if args.command == "demo":
+                from .demo import run_demo
+
+                run_demo(args.out, lab=not args.no_lab, speed=args.speed, quick=args.quick,
+                         lockstep=args.lockstep)
+                return 0
+            handlers = {"diagnose": _diagnose, "ambient": _ambient, "step": _step,
+                        "relay": _relay}
+            return handlers[args.lab_command](args)
+        except KeyboardInterrupt:
+            Progress.end_line()
+            print("fracpp: interrupted (outputs zeroed, board disarmed)", file=sys.stderr)
+            return 130
+        except (CliError, PeltierError, OSError, ValueError, TypeError, RuntimeError) as e:
+            # operational errors (no port, a bad path or value, a link or device fault): one
+            # line, no traceback
+            Progress.end_line()
+            print(f"fracpp: error: {_one_line(e)}", file=sys.stderr)
+            return 1
 
 
 if __name__ == "__main__":

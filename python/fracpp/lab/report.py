@@ -5,10 +5,23 @@ Content is a list of blocks: ``("h1"|"h2"|"p"|"code", text)``, ``("table", heade
 """
 from __future__ import annotations
 
+import cmath
 import html
+import math
 import pathlib
 
-__all__ = ["Report"]
+__all__ = ["Report", "phase_deg"]
+
+
+def phase_deg(z):
+    """The phase of a process point in degrees in (-360, 0] (a lag, as ``RelayResult.phase``):
+    the command line and the report print every phase this way, so that a point just past
+    -180 degrees reads -181 in both, not +179 in one of them. NaN for a NaN point."""
+    z = complex(z)
+    if not (math.isfinite(z.real) and math.isfinite(z.imag)):
+        return math.nan
+    deg = math.degrees(cmath.phase(z))
+    return deg - 360.0 if deg > 0 else deg
 
 
 def _fmt(x):

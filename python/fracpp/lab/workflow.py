@@ -18,7 +18,7 @@ import numpy as np
 from ..identify import fit_fopdt, fopdt_from_relays
 from ..identify.mimo import relay_runs
 from .experiments import ambient_check
-from .report import Report
+from .report import Report, phase_deg
 
 __all__ = ["WorkflowResult", "platform_workflow", "true_elements", "sensed_response",
            "DEFAULT_RELAY"]
@@ -193,11 +193,11 @@ def _points_rows(ident, truth, sensor=None):
                     continue
                 g = x.G
                 row = [f"y{e.output} <- u{e.input + 1}", x.relay.kind, x.omega, abs(g),
-                       float(np.degrees(np.angle(g)))]
+                       phase_deg(g)]
                 if truth is not None:
                     gt = (sensed_response(truth[a, b], sensor, x.omega) if sensor
                           else truth[a, b](1j * x.omega))
-                    row += [abs(gt), float(np.degrees(np.angle(gt)))]
+                    row += [abs(gt), phase_deg(gt)]
                 rows.append(row)
     return rows
 

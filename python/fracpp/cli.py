@@ -399,7 +399,8 @@ def _parser():
     a = lsub.add_parser("ambient", formatter_class=_Formatter,
                         help="steady-state check with the outputs off")
     _add_connection(a)
-    a.add_argument("--duration", type=_positive, default=30.0, help="device seconds")
+    a.add_argument("--duration", type=_positive, default=30.0,
+                   help="device seconds (at least 10 periods for a verdict)")
     a.add_argument("--period", type=_positive, default=0.5, help="sample period (device s)")
     a.add_argument("--out", default=None, help="folder for the CSV record (None: no record)")
     s = lsub.add_parser("step", formatter_class=_Formatter,

@@ -122,7 +122,7 @@ def test_a_speed_that_does_not_match_the_device_clock_is_told(capsys):
     emu = lab.PeltierEmulator(speed=20.0, seed=1, noise=False)
     path = emu.start()
     try:
-        rate = r"(1[5-9]|2[0-5])(\.\d+)?"  # 20, measured over 0.3 s on a loaded host
+        rate = r"(1[2-9]|2\d)(\.\d+)?"  # 20, measured over 0.05 s on a loaded host
         with pytest.warns(lab.ClockRateWarning, match=rf"runs {rate} times the wall clock, but "
                                                       r"the host was given speed=1"):
             with lab.connect(path, speed=1.0, boot_wait=0.2):
@@ -132,7 +132,7 @@ def test_a_speed_that_does_not_match_the_device_clock_is_told(capsys):
         assert re.search(rf"fracpp: warning: the device clock runs {rate} times", err), err
         # the right factor passes silently
         with lab.connect(path, speed=20.0, boot_wait=0.2) as board:
-            assert lab.check_clock(board, 0.2) == pytest.approx(20.0, rel=0.25)
+            assert lab.check_clock(board, 0.2) == pytest.approx(20.0, rel=0.2)
     finally:
         emu.stop()
 

@@ -40,7 +40,7 @@ class ClockRateWarning(UserWarning):
     with another ``--speed``): every period and timeout of the host would be off by the ratio."""
 
 
-def check_clock(board, seconds=0.3, rtol=0.25):
+def check_clock(board, seconds=0.05, rtol=0.5):
     """Measure the device clock against the host's over ``seconds`` of host time.
 
     Returns the measured rate (device seconds per host second; NaN when the device restarted in
@@ -228,7 +228,7 @@ def _check_emulator_options(options, port, in_process):
 
 
 def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wait=None,
-            in_process=False, clock_check=0.3, **emulator_options):
+            in_process=False, clock_check=0.05, **emulator_options):
     """Open the board (or start the emulator), handshake, and return a :class:`Board`.
 
     Parameters
@@ -250,7 +250,9 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
     clock_check : float
         For a port (not an emulator started here): host seconds over which the device clock is
         compared with ``speed`` at connect (:func:`check_clock`; a :class:`ClockRateWarning`
-        names both rates when they differ by more than 25 %). 0 skips the check.
+        names both rates when they differ by more than a factor 1.5, as an emulator started
+        with another ``--speed`` does). Short, so that a fresh device's clock is barely used;
+        0 skips the check.
     **emulator_options
         ``seed``, ``noise``, ``faults`` (dict of fault-injection settings; ``ambient_c`` and
         ``lockstep`` in process) for the emulator. ``lockstep=True``: the device clock advances

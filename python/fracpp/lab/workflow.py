@@ -379,7 +379,8 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
     sensor = (board.true_model() or {}).get("sensor")
     rep.p("Measured frequency points (exact first harmonics) next to the true element there"
           + (f", as the sensor sees it (its filter 1/({sensor['filter_tau_s']:g} s + 1) and read "
-             f"latency {sensor['latency_s']:g} s)" if sensor else "") + ".")
+             f"latency {sensor['latency_s']:g} s)" if sensor else "")
+          + "; phases in degrees in (-360, 0], as `fracpp lab relay` prints them.")
     rep.table(["element", "relay", "omega (rad/s)", "|G|", "arg G (deg)", "|G| true",
                "arg G true (deg)"], _points_rows(ident, truth, sensor))
     for row in ident.elements:

@@ -574,3 +574,38 @@ def test_connect_names_an_unknown_keyword_and_lists_the_accepted_ones():
             lab.connect("emulator", in_process=in_process, bogus=1)
     with pytest.raises(ValueError, match="ambient_c.*in_process"):
         lab.connect("emulator", ambient_c=30.0)
+
+
+def test_step_test_leaves_readings_never_taken_out_of_the_baseline():
+    # Right after boot sensors 1-3 had not been read: -273.15 degC with flags 0 (no "ok"). They
+    # entered the baseline and the step reported "+147 degC"; now only readings flagged ok count.
+    board, client, _ = fake_board(speed=50.0)
+    real = client.sample
+    calls = []
+
+    def first_unread():
+        s = real()
+        calls.append(1)
+        if len(calls) == 1:
+            s.object_c[1:] = -273.15
+            s.sensor_flags = (1, 0, 0, 0)
+        return s
+
+    client.sample = first_unread
+    r = ex.step_test(board, input=0, amplitude=80.0, duration=60.0, period=0.5, pre=2.0)
+    assert r.success, r.message
+    assert r.details["gain"] == pytest.approx(FakeClient.K[:, 0], rel=1e-4)
+    assert r.details["baseline_c"] == pytest.approx(np.full(4, 22.0))
+    # a sensor never read at all: no gain for it, and the step says so
+    client.sample = lambda: _unread(real(), 2)
+    r = ex.step_test(board, input=0, amplitude=80.0, duration=5.0, period=0.5, pre=1.0)
+    assert not r.success and "sensors [2] have no valid reading" in r.message
+    assert np.isnan(r.details["gain"][2]) and np.all(np.isfinite(r.details["gain"][[0, 1, 3]]))
+
+
+def _unread(s, k):
+    s.object_c[k] = -273.15
+    flags = list(s.sensor_flags)
+    flags[k] = 0
+    s.sensor_flags = tuple(flags)
+    return s

@@ -252,7 +252,7 @@ def ambient_check(board, duration=30.0, period=0.5, drift_tolerance=0.2, out=Non
     t, cmd, applied, y = _arrays(samples, cmd)
     # Samples whose sensor flag lacks "ok" (no reading yet, a failed read, stale) are left out
     # of that sensor's statistics; more than 5 % of them fails the check.
-    good = np.array([[int(s.sensor_flags[i]) & 1 == 1 for i in range(4)] for s in samples])
+    good = _readings_ok(samples)
     mean = np.full(4, np.nan)
     drift = np.full(4, np.nan)
     se = np.full(4, np.inf)
@@ -302,11 +302,30 @@ def ambient_check(board, duration=30.0, period=0.5, drift_tolerance=0.2, out=Non
                              "ambient_c": amb})
 
 
-def _static_gains(t, y, t_step):
-    """Baseline (before ``t_step``) and final change (the last 10 % of the step) of every column."""
-    base = y[t < t_step].mean(axis=0) if np.any(t < t_step) else y[0]
-    tail = y[t >= t[-1] - 0.1 * (t[-1] - t_step)].mean(axis=0)
+def _masked_mean(y, rows, good):
+    """Column means of ``y[rows]`` over the entries ``good`` marks (NaN for a column without)."""
+    g = good[rows]
+    n = g.sum(axis=0)
+    total = np.where(g, y[rows], 0.0).sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(n > 0, total / np.maximum(n, 1), np.nan)
+
+
+def _static_gains(t, y, t_step, good=None):
+    """Baseline (before ``t_step``) and final change (the last 10 % of the step) of every column,
+    over the readings ``good`` marks (all by default; NaN for a column without one)."""
+    good = np.ones(y.shape, dtype=bool) if good is None else good
+    before = t < t_step if np.any(t < t_step) else np.arange(t.size) == 0
+    base = _masked_mean(y, before, good)
+    tail = _masked_mean(y, t >= t[-1] - 0.1 * (t[-1] - t_step), good)
     return base, tail - base
+
+
+def _readings_ok(samples):
+    """(N, 4) mask of the readings whose sensor flag has "ok" (bit 0): not one that was never
+    taken, failed or went stale (such a reading can hold -273.15 degC)."""
+    return np.array([[int(s.sensor_flags[i]) & 1 == 1 for i in range(4)] for s in samples],
+                    dtype=bool).reshape(-1, 4)
 
 
 def step_test(board, input=0, amplitude=80.0, duration=120.0, period=0.5, pre=10.0, hold=0.0,
@@ -315,7 +334,8 @@ def step_test(board, input=0, amplitude=80.0, duration=120.0, period=0.5, pre=10
 
     ``pre`` device seconds at the held value, then ``amplitude`` counts for ``duration`` seconds.
     ``details['gain']``: the final change of every sensor per applied count (last 10 % of the
-    step averaged against the baseline), a rough static gain, not a model fit;
+    step averaged against the baseline, over the readings flagged "ok": one never taken, failed
+    or stale is left out), a rough static gain, not a model fit;
     ``details['applied_amplitude']``: the step the device applied over that window (read back
     from every sample). When it differs from ``amplitude`` (the device clipped it, an
     interlock or an expired lease), an :class:`OutputClippedWarning` says so.
@@ -344,16 +364,21 @@ def step_test(board, input=0, amplitude=80.0, duration=120.0, period=0.5, pre=10
         input=input, amplitude=amplitude, duration=duration, pre=pre, hold=hold)
     t, cmd, applied, y = _arrays(samples, cmd)
     t_step = t[n0] if t.size > n0 else t[-1]
-    base, change = _static_gains(t, y, t_step)
+    good = _readings_ok(samples) & np.isfinite(y)
+    base, change = _static_gains(t, y, t_step, good)
     u_base, u_change = _static_gains(t, applied[:, [input]], t_step)
     applied_amp = float(u_change[0])
-    complete = t.size == n0 + n1 and np.all(np.isfinite(y))
-    ok = complete and applied_amp != 0
+    complete = t.size == n0 + n1
+    missing = [i for i in range(4) if not np.isfinite(change[i])]
+    ok = complete and applied_amp != 0 and not missing
     gain = change / applied_amp if applied_amp != 0 else np.full(4, np.nan)
     msg = (f"step of {applied_amp:g} counts on u{input + 1}: final change "
            + ", ".join(f"{c:+.2f}" for c in change) + " degC")
     if not complete:
         msg = f"incomplete record ({t.size} of {n0 + n1} samples; {stats.missed} ticks skipped)"
+    elif missing:
+        msg = (f"sensors {missing} have no valid reading before the step or in its last 10 % "
+               "(flags without 'ok': not read yet, read errors or stale)")
     elif applied_amp == 0:
         msg = (f"the device applied no step on u{input + 1} (asked for {amplitude:g} counts): "
                "no gain")

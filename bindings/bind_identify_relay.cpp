@@ -62,8 +62,9 @@ LimitCycleOptions cycle_options(int min_periods, int settle_periods, double rtol
 RelayExperimentOptions make_options(double t_max, double u0, double reference, int baseline_samples, int sign,
                                     double auto_threshold, double y_min, double y_max, double u_min, double u_max,
                                     long max_switches, int min_periods, int settle_periods, double rtol,
-                                    int n_harmonics, int max_periods) {
+                                    int n_harmonics, int max_periods, int min_samples_per_period) {
   RelayExperimentOptions o;
+  o.min_samples_per_period = min_samples_per_period;
   o.t_max = t_max;
   o.u0 = u0;
   o.reference = reference;
@@ -183,11 +184,11 @@ void bind_identify_relay(py::module_& m) {
       [](const Fotf& plant, double dt, double noise_std, std::uint64_t seed, const RelayParameters& relay,
          double t_max, double u0, double reference, int baseline_samples, int sign, double auto_threshold,
          double y_min, double y_max, double u_min, double u_max, long max_switches, int min_periods,
-         int settle_periods, double rtol, int n_harmonics, int max_periods) {
+         int settle_periods, double rtol, int n_harmonics, int max_periods, int min_samples_per_period) {
         FotfPlantSource source(plant, dt, noise_std, seed);
         const auto o = make_options(t_max, u0, reference, baseline_samples, sign, auto_threshold, y_min, y_max,
                                     u_min, u_max, max_switches, min_periods, settle_periods, rtol, n_harmonics,
-                                    max_periods);
+                                    max_periods, min_samples_per_period);
         RelayExperimentResult r;
         {
           py::gil_scoped_release release;
@@ -199,24 +200,25 @@ void bind_identify_relay(py::module_& m) {
       py::arg("u0"), py::arg("reference"), py::arg("baseline_samples"), py::arg("sign"), py::arg("auto_threshold"),
       py::arg("y_min"), py::arg("y_max"), py::arg("u_min"), py::arg("u_max"), py::arg("max_switches"),
       py::arg("min_periods"), py::arg("settle_periods"), py::arg("rtol"), py::arg("n_harmonics"),
-      py::arg("max_periods"));
+      py::arg("max_periods"), py::arg("min_samples_per_period") = 16);
 
   m.def(
       "relay_experiment_source",
       [](py::object source, double dt, const RelayParameters& relay, double t_max, double u0, double reference,
          int baseline_samples, int sign, double auto_threshold, double y_min, double y_max, double u_min,
          double u_max, long max_switches, int min_periods, int settle_periods, double rtol, int n_harmonics,
-         int max_periods) {
+         int max_periods, int min_samples_per_period) {
         PySampleSource src(std::move(source), dt);
         const auto o = make_options(t_max, u0, reference, baseline_samples, sign, auto_threshold, y_min, y_max,
                                     u_min, u_max, max_switches, min_periods, settle_periods, rtol, n_harmonics,
-                                    max_periods);
+                                    max_periods, min_samples_per_period);
         return to_dict(run_relay_experiment(src, relay, o));
       },
       py::arg("source"), py::arg("dt"), py::arg("relay"), py::arg("t_max"), py::arg("u0"), py::arg("reference"),
       py::arg("baseline_samples"), py::arg("sign"), py::arg("auto_threshold"), py::arg("y_min"), py::arg("y_max"),
       py::arg("u_min"), py::arg("u_max"), py::arg("max_switches"), py::arg("min_periods"),
-      py::arg("settle_periods"), py::arg("rtol"), py::arg("n_harmonics"), py::arg("max_periods"));
+      py::arg("settle_periods"), py::arg("rtol"), py::arg("n_harmonics"), py::arg("max_periods"),
+      py::arg("min_samples_per_period") = 16);
 
   py::class_<FopdtEstimate>(m, "FopdtEstimate", "FOPDT estimate (private; use fracpp.identify.FopdtResult).")
       .def(py::init<>())

@@ -450,3 +450,40 @@ TEST(RelayExperiment, LateLoopAnalysedOnItsTrueSampleTimes) {
   EXPECT_TRUE(!bad.success || std::abs(bad.cycle.g / (1.0 / cd(1.0, 10.0 * bad.cycle.omega)) - 1.0) > 2e-2)
       << bad.message;
 }
+
+// A limit cycle set by the sampling is a failure: 1/(s + 1) never reaches -180 degrees, and an
+// ideal relay around it oscillates at 2 dt, switching every sample, whatever dt; the "G" of that
+// cycle (0.0002-0.0076j at 313 rad/s for dt = 0.01) is not 1/(1 + j w) there (1e-5-0.0032j).
+TEST(RelayExperiment, CycleSetByTheSamplingIsAFailureWithTheDtToUse) {
+  const Fotf plant = fopdt_plant(1.0, 1.0, 1.0, 0.0);
+  for (double dt : {0.01, 0.001}) {
+    fracpp::FotfPlantSource source(plant, dt);
+    fracpp::RelayExperimentOptions o;
+    o.reference = 0.0;
+    o.t_max = 10000.0 * dt;
+    const auto r = fracpp::run_relay_experiment(source, relay(RelayKind::ideal), o);
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.message.find("samples per period"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("set by the sampling"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("use dt <= "), std::string::npos) << r.message;
+  }
+}
+
+// Too few samples per period on the FO plant of table 5.3 (12.8 e^{-s} / (16.7 s^0.5 + 1)): an
+// ideal relay at dt = 0.2 s has 14 samples per period and its G is 7 % off the closed form;
+// at dt = 0.05 s (50 samples) the point is within 1.5 % of G(j w) evaluated exactly.
+TEST(RelayExperiment, TooFewSamplesPerPeriodFailsAndEnoughMeasureThePlant) {
+  const Fotf plant = fopdt_plant(12.8, 16.7, 0.5, 1.0);
+  const auto coarse = run(plant, relay(RelayKind::ideal), 0.2, 0.0, 2, 4, 600.0);
+  EXPECT_FALSE(coarse.success);
+  EXPECT_NE(coarse.message.find("samples per period"), std::string::npos) << coarse.message;
+  const auto fine = run(plant, relay(RelayKind::ideal), 0.05, 0.0, 2, 4, 600.0);
+  ASSERT_TRUE(fine.success) << fine.message;
+  EXPECT_GE(fine.cycle.period / 0.05, 16.0);
+  const cd truth = plant.evaluate(cd(0.0, fine.cycle.omega));
+  EXPECT_LT(std::abs(fine.cycle.g / truth - 1.0), 0.015);
+  fracpp::FotfPlantSource source(plant, 0.05);
+  fracpp::RelayExperimentOptions o;
+  o.min_samples_per_period = 3;
+  EXPECT_THROW(fracpp::run_relay_experiment(source, relay(RelayKind::ideal), o), std::invalid_argument);
+}

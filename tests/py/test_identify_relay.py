@@ -288,3 +288,56 @@ def test_live_source_faults_propagate_and_bad_output_is_value_error():
     # a source that never responds: no oscillation, as a result
     r = relay_experiment(FaultySource(10**9, 1.0), Relay("ideal"), t_max=30)
     assert not r.success and "no oscillation" in r.message
+
+
+def _suggested_dt(message):
+    import re
+
+    m = re.search(r"use dt <= ([0-9.eE+-]+) s", message)
+    assert m, message
+    return float(m.group(1))
+
+
+def test_relay_cycle_set_by_the_sampling_is_a_failure_with_the_dt_to_use():
+    # 1/(s+1) never reaches -180 degrees: an ideal relay around it oscillates only through the
+    # sampling, at 2 dt (it switches every sample) whatever dt is; the "G" of such a cycle,
+    # 0.0002-0.0076j at 313 rad/s, is not the plant's 1/(1 + 313j) = 1e-5-0.0032j.
+    G = fracpp.tf("1/(s+1)")
+    for dt in (0.01, 0.001):
+        r = relay_experiment(G, Relay("ideal"), dt=dt, t_max=100 * dt / 0.01)
+        assert not r.success
+        assert "samples per period" in r.message and "set by the sampling" in r.message, r.message
+        assert _suggested_dt(r.message) == pytest.approx(2 * dt / 16, rel=0.05)
+        assert math.isnan(r.omega) and math.isnan(abs(r.G))
+
+
+def test_relay_with_too_few_samples_per_period_fails_and_the_suggested_dt_measures_the_plant():
+    # The README plant with dt = 100 s: a cycle of 2 samples (G 0.003-7.09j, the true G there
+    # 2.78-2.01j); dt = 0.2 s: 14 samples per period, G 7 % off. Both fail and name a dt; at a
+    # quarter of the suggested dt the measured point is the true G(j omega) (closed form)
+    # within 2 %.
+    G = fracpp.tf(FO_PLANT)
+    r = relay_experiment(G, Relay("ideal"), dt=100.0, t_max=2000)
+    assert not r.success and "set by the sampling" in r.message, r.message
+    r = relay_experiment(G, Relay("ideal"), dt=0.2, t_max=600)
+    assert not r.success and "samples per period" in r.message, r.message
+    dt = _suggested_dt(r.message) / 4
+    assert dt < 0.2 / 4
+    ok = relay_experiment(G, Relay("ideal"), dt=dt, t_max=600)
+    assert ok.success, ok.message
+    assert ok.period / dt >= 16
+    _check_point(ok, G, 0.02, 1.0)
+
+
+def test_fo_integrator_relay_at_the_sampling_limit_fails_too():
+    # The FO-integrator relay shares the experiment: alpha = 1.5 on the README plant at dt = 100 s
+    # oscillates with 12 samples per period (G 5.61-3.40j against the true 5.68-2.65j): a
+    # failure; at dt = 2 s (48 samples) the point is the closed-form G(j omega) within 1 %.
+    G = fracpp.tf(FO_PLANT)
+    relay = Relay("fo_integrator", alpha=1.5)
+    r = relay_experiment(G, relay, dt=100.0, t_max=40000)
+    assert not r.success and "samples per period" in r.message, r.message
+    ok = relay_experiment(G, relay, dt=2.0, t_max=6000)
+    _check_point(ok, G, 0.01, 0.5)
+    with pytest.raises(ValueError, match="min_samples_per_period"):
+        relay_experiment(G, relay, dt=2.0, min_samples_per_period=3)

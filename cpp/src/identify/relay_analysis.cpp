@@ -332,6 +332,10 @@ RelayExperimentResult run_relay_experiment(SampleSource& source, const RelayPara
   if (!(o.y_min < o.y_max)) throw std::invalid_argument("y_min must be < y_max");
   if (!(o.u_min < o.u_max)) throw std::invalid_argument("u_min must be < u_max");
   if (o.max_switches < 4) throw std::invalid_argument("max_switches must be >= 4");
+  if (o.min_samples_per_period < 4) {
+    throw std::invalid_argument("min_samples_per_period must be >= 4, got " +
+                                std::to_string(o.min_samples_per_period));
+  }
   const double n_max_d = std::ceil(o.t_max / dt) + o.baseline_samples;
   if (n_max_d > 5e7) throw std::invalid_argument("t_max / dt must be <= 5e7 samples");
   const auto n_max = static_cast<Eigen::Index>(n_max_d);
@@ -465,6 +469,25 @@ RelayExperimentResult run_relay_experiment(SampleSource& source, const RelayPara
     return finish(false, "time limit t_max = " + fmt(o.t_max) + " s reached: " + why);
   }
   const LimitCycle& cy = res.cycle;
+  const Eigen::Index n_rec = res.t.size();
+  const double mean_dt = n_rec > 1 ? (res.t(n_rec - 1) - res.t(0)) / static_cast<double>(n_rec - 1) : dt;
+  const double per_period = cy.period / mean_dt;
+  if (per_period < o.min_samples_per_period) {
+    const double dt_use = cy.period / o.min_samples_per_period;
+    std::string why = "the limit cycle has " + fmt(per_period) + " samples per period (period " + fmt(cy.period) +
+                      " s at dt " + fmt(mean_dt) + " s), fewer than min_samples_per_period = " +
+                      std::to_string(o.min_samples_per_period) + ": ";
+    if (per_period < 5.0) {
+      why += "a cycle of a few samples is set by the sampling (the relay switches every sample or two), not by "
+             "the plant, and its harmonics are not the plant's; ";
+    } else {
+      why += "the relay switches only on the sample grid, which shifts the cycle and its harmonics; ";
+    }
+    why += "use dt <= " + fmt(dt_use) + " s (the period / " + std::to_string(o.min_samples_per_period) +
+           "); if the period shrinks with dt, the loop has no oscillation of its own (add hysteresis or a delay "
+           "to the relay)";
+    return finish(false, why);
+  }
   if (std::abs(cy.u_harmonics(0)) > 1e-6 * cy.u_amplitude) {
     res.shen_gain = std::real(cy.y_harmonics(0)) / std::real(cy.u_harmonics(0));  // eq. 3.69
   }

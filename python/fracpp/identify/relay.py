@@ -220,7 +220,8 @@ def _limits(limits, name):
 
 def relay_experiment(source, relay, dt=None, t_max=1000.0, min_periods=4, settle_periods=2, rtol=5e-3,
                      n_harmonics=15, max_periods=200, u0=0.0, reference=None, sign=1, baseline_samples=None,
-                     noise=0.0, seed=0, y_limits=None, u_limits=None, max_switches=20000, auto_threshold=0.0):
+                     noise=0.0, seed=0, y_limits=None, u_limits=None, max_switches=20000, auto_threshold=0.0,
+                     min_samples_per_period=16):
     """Run a relay-feedback experiment until the oscillation is sustained (or ``t_max``).
 
     Parameters
@@ -256,6 +257,15 @@ def relay_experiment(source, relay, dt=None, t_max=1000.0, min_periods=4, settle
         with ``success=False`` ("saturation").
     max_switches : int
         More relay switches end the experiment ("chattering").
+    min_samples_per_period : int
+        Fewest samples per period of the limit cycle (>= 4). A sampled relay switches only on
+        the sample grid: a cycle of a few samples is set by the sampling (at 2 dt whatever the
+        plant) and its harmonics are not the plant's. Fewer samples end the experiment with
+        ``success=False``, the reason and the ``dt`` to use. The error of ``G`` from the
+        sampled output falls like 1/N^1.5 for the sqrt(t) onset of a half-order plant with delay
+        (the README plant: 7 % at N = 16 samples per period, 4 % at 20, 1 % at 50) and faster
+        for a smooth output (under 3 % at 16); the default 16 leaves the emulated Peltier
+        plate's relays at a 0.5 s period (20-22 samples) their margin.
 
     Returns
     -------
@@ -284,7 +294,8 @@ def relay_experiment(source, relay, dt=None, t_max=1000.0, min_periods=4, settle
     common = dict(t_max=float(t_max), u0=float(u0), sign=sign_code, auto_threshold=float(auto_threshold),
                   y_min=y_min, y_max=y_max, u_min=u_min, u_max=u_max, max_switches=int(max_switches),
                   min_periods=int(min_periods), settle_periods=int(settle_periods), rtol=float(rtol),
-                  n_harmonics=int(n_harmonics), max_periods=int(max_periods))
+                  n_harmonics=int(n_harmonics), max_periods=int(max_periods),
+                  min_samples_per_period=int(min_samples_per_period))
     if isinstance(source, Fotf):
         if dt is None:
             raise ValueError("dt must be given for a simulated (Fotf) source")

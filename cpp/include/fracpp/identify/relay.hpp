@@ -223,6 +223,13 @@ struct RelayExperimentOptions {
   double u_min = -std::numeric_limits<double>::infinity();  ///< input limits: relay levels
   double u_max = std::numeric_limits<double>::infinity();   ///< beyond them abort the run
   long max_switches = 20000;     ///< more relay switches abort the run (chattering)
+  /// Fewest samples per period of the limit cycle (>= 4). A sampled relay switches only on the
+  /// sample grid: with few samples per period the cycle is shaped by the sampling (at 2 dt, the
+  /// relay switching every sample, by the sampling alone, whatever the plant) and its harmonics
+  /// are not the plant's. 16 samples keep the switching lag w dt / 2 under 11.25 degrees; the
+  /// error of G from the sampled output is then about 7 % for the sqrt(t) onset of a half-order
+  /// plant with delay (4 % at 20 samples, 1 % at 50), under 3 % for a smooth output.
+  int min_samples_per_period = 16;
   LimitCycleOptions cycle;
 };
 
@@ -247,7 +254,8 @@ struct RelayExperimentResult {
 /// Runs relay + source in closed loop, sample by sample, until the oscillation is sustained for
 /// options.cycle.min_periods whole periods after the settling cycles (checked as cycles complete),
 /// or t_max. Never throws for an experiment that fails (the message says why: no oscillation,
-/// saturation, chattering, a std::runtime_error of the source, time limit); throws on invalid
+/// saturation, chattering, a std::runtime_error of the source, time limit, a limit cycle of
+/// fewer than options.min_samples_per_period samples, with the dt to use); throws on invalid
 /// options. Other exceptions from source.step() (a device fault) propagate.
 RelayExperimentResult run_relay_experiment(SampleSource& source, const RelayParameters& relay,
                                            const RelayExperimentOptions& options = {});

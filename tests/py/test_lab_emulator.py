@@ -24,6 +24,10 @@ def emulator():
     emu.stop()
 
 
+# connect(path, ...) below skips the clock check (test_cli.py tests it): on a loaded host the
+# emulator's clock can fall behind its speed, and that warning is not what these tests are about.
+
+
 def wait_for(cond, timeout=5.0):
     t_end = time.monotonic() + timeout
     while time.monotonic() < t_end:
@@ -53,7 +57,7 @@ def test_connect_emulator_subprocess_handshake_and_termination():
 def test_context_manager_zeroes_and_disarms_the_device(emulator, exc):
     emu, path = emulator
     with pytest.raises(exc):
-        with lab.connect(path, speed=SPEED, boot_wait=0.2) as board:
+        with lab.connect(path, speed=SPEED, boot_wait=0.2, clock_check=0) as board:
             board.arm()
             board.set_out(90, -40, lease_ms=board.lease_max_ms)  # a lease far longer than the test
             assert wait_for(lambda: tuple(emu.applied) == (90, -40))
@@ -72,7 +76,7 @@ def test_interlock_trip_is_a_typed_fault_with_the_data_on_disk(emulator, tmp_pat
     path = emu2.start()
     try:
         with pytest.raises(lab.PeltierFaultError) as info:
-            with lab.connect(path, speed=SPEED, boot_wait=0.2) as board:
+            with lab.connect(path, speed=SPEED, boot_wait=0.2, clock_check=0) as board:
                 lab.step_test(board, input=0, amplitude=60, duration=30.0, period=0.25, pre=1.0,
                               out=tmp_path)
         assert info.value.fault_bits & OVER_TEMPERATURE
@@ -91,7 +95,7 @@ def test_interlock_trip_is_a_typed_fault_with_the_data_on_disk(emulator, tmp_pat
 
 def test_step_test_through_the_protocol(emulator, tmp_path):
     emu, path = emulator
-    with lab.connect(path, speed=SPEED, boot_wait=0.2) as board:
+    with lab.connect(path, speed=SPEED, boot_wait=0.2, clock_check=0) as board:
         r = lab.step_test(board, input=0, amplitude=100, duration=20.0, period=0.25, pre=2.0,
                           out=tmp_path)
     assert r.success, r.message
@@ -113,7 +117,7 @@ def test_step_test_through_the_protocol(emulator, tmp_path):
 
 def test_loop_on_the_emulator_reports_device_time_statistics(emulator):
     emu, path = emulator
-    with lab.connect(path, speed=SPEED, boot_wait=0.2) as board:
+    with lab.connect(path, speed=SPEED, boot_wait=0.2, clock_check=0) as board:
         loop = board.loop(0.1, ticks=40)
         times = [int(board.sample().device_time_ms) for _ in loop]
     st = loop.stats()

@@ -44,25 +44,29 @@ def check_clock(board, seconds=0.05, rtol=0.5):
     """Measure the device clock against the host's over ``seconds`` of host time.
 
     Returns the measured rate (device seconds per host second; NaN when the device restarted in
-    between) and warns with :class:`ClockRateWarning`, naming both rates, when it differs from
-    ``board.speed`` by more than ``rtol``.
+    between) and warns with :class:`ClockRateWarning`, naming both rates, when it is more than
+    ``1 + rtol`` times ``board.speed`` or less than ``1 / (1 + rtol)`` of it.
     """
+    # each reply's device time is taken between the host's send and receive: the midpoint
+    a0 = board.clock()
     s0 = board.sample()
-    w0 = board.clock()
+    w0 = 0.5 * (a0 + board.clock())
     board.sleep(seconds)
+    a1 = board.clock()
     s1 = board.sample()
-    w1 = board.clock()
+    w1 = 0.5 * (a1 + board.clock())
     d_dev = (int(s1.device_time_ms) - int(s0.device_time_ms)) / 1000.0
     if not (w1 > w0 and d_dev > 0):
         return math.nan
     rate = d_dev / (w1 - w0)
-    if abs(rate / board.speed - 1.0) > rtol:
+    ratio = rate / board.speed
+    if max(ratio, 1.0 / ratio) > 1.0 + rtol:
         import warnings
 
-        warnings.warn(f"the device clock runs {rate:.3g} times the wall clock, but the host was "
-                      f"given speed={board.speed:g}: pass speed={rate:.3g} (the --speed of the "
-                      "emulator behind the port), else every period and timeout is off by "
-                      f"{rate / board.speed:.3g}x", ClockRateWarning, stacklevel=3)
+        warnings.warn(f"the device clock runs {rate:.3g} times the wall clock (measured over "
+                      f"{seconds:g} s), but the host was given speed={board.speed:g}: pass the "
+                      "--speed of the emulator behind the port, else every period and timeout "
+                      f"is off by about {rate / board.speed:.2g}x", ClockRateWarning, stacklevel=3)
     return rate
 
 

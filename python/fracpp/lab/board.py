@@ -225,7 +225,7 @@ def _check_emulator_options(options, port, in_process):
         raise TypeError(
             f"connect() got unknown keyword argument{'s' if len(unknown) > 1 else ''} "
             f"{', '.join(repr(k) for k in unknown)}; it accepts port, speed, baud, timeout, "
-            f"retries, boot_wait, in_process and, for port='emulator', "
+            f"retries, boot_wait, in_process, clock_check and, for port='emulator', "
             f"{', '.join(EMULATOR_OPTIONS)} ({' and '.join(IN_PROCESS_OPTIONS)} with in_process=True)")
     if port == "emulator" and not in_process and "ambient_c" in options:
         raise ValueError("emulator option 'ambient_c' needs in_process=True")

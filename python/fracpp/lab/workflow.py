@@ -18,7 +18,7 @@ import numpy as np
 from ..identify import fit_fopdt, fopdt_from_relays
 from ..identify.mimo import relay_runs
 from .experiments import ambient_check
-from .report import Report
+from .report import Report, phase_deg
 
 __all__ = ["WorkflowResult", "platform_workflow", "true_elements", "sensed_response",
            "DEFAULT_RELAY"]
@@ -193,11 +193,11 @@ def _points_rows(ident, truth, sensor=None):
                     continue
                 g = x.G
                 row = [f"y{e.output} <- u{e.input + 1}", x.relay.kind, x.omega, abs(g),
-                       float(np.degrees(np.angle(g)))]
+                       phase_deg(g)]
                 if truth is not None:
                     gt = (sensed_response(truth[a, b], sensor, x.omega) if sensor
                           else truth[a, b](1j * x.omega))
-                    row += [abs(gt), float(np.degrees(np.angle(gt)))]
+                    row += [abs(gt), phase_deg(gt)]
                 rows.append(row)
     return rows
 
@@ -379,7 +379,8 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
     sensor = (board.true_model() or {}).get("sensor")
     rep.p("Measured frequency points (exact first harmonics) next to the true element there"
           + (f", as the sensor sees it (its filter 1/({sensor['filter_tau_s']:g} s + 1) and read "
-             f"latency {sensor['latency_s']:g} s)" if sensor else "") + ".")
+             f"latency {sensor['latency_s']:g} s)" if sensor else "")
+          + "; phases in degrees in (-360, 0], as `fracpp lab relay` prints them.")
     rep.table(["element", "relay", "omega (rad/s)", "|G|", "arg G (deg)", "|G| true",
                "arg G true (deg)"], _points_rows(ident, truth, sensor))
     for row in ident.elements:

@@ -131,4 +131,6 @@ pt::ResetCause Board::reset_cause() {
   return pt::ResetCause::unknown;  // e.g. the bootloader cleared MCUSR before starting us
 }
 
+uint16_t Board::rx_overruns() { return uart_rx_overruns(); }
+
 }  // namespace fw

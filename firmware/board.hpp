@@ -21,6 +21,7 @@ class Board final : public fracpp::peltier::Hardware {
   uint32_t board_id() override;
   uint8_t sensor_address(uint8_t index) override;
   fracpp::peltier::ResetCause reset_cause() override;
+  uint16_t rx_overruns() override;
 
  private:
   int8_t direction_[2] = {0, 0};  // sign of each output as last written

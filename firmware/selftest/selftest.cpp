@@ -66,8 +66,12 @@ class SimBoard final : public pt::Hardware {
   int16_t out[2] = {0, 0};
   uint16_t object[pt::kSensors] = {14908, 14908, 14908, 14908};
   pt::FrameDecoder rx;
+  bool fail[pt::kSensors] = {false, false, false, false};
   uint16_t faults = 0, streams = 0, replies = 0;
   uint8_t last_status = 0xFF;
+  uint16_t last_bits = 0;            // the u16 after a faulted status
+  uint16_t last_fault_frame = 0;     // fault_bits of the last FAULT frame
+  pt::Sample last_sample{};          // of the last reply that carried one
 
   uint32_t millis() override { return now; }
   void write_outputs(int16_t u1, int16_t u2) override {
@@ -75,6 +79,7 @@ class SimBoard final : public pt::Hardware {
     out[1] = u2;
   }
   bool read_sensor(uint8_t index, uint16_t* o, uint16_t* a) override {
+    if (fail[index]) return false;
     *o = object[index];
     *a = 14800;
     return true;
@@ -83,11 +88,16 @@ class SimBoard final : public pt::Hardware {
     for (size_t k = 0; k < n; ++k) {
       if (!rx.push(data[k])) continue;
       const pt::Frame& f = rx.frame();
-      if (f.type == static_cast<uint8_t>(pt::MsgType::fault)) ++faults;
+      if (f.type == static_cast<uint8_t>(pt::MsgType::fault)) {
+        ++faults;
+        last_fault_frame = static_cast<uint16_t>(f.payload[0] | (f.payload[1] << 8));
+      }
       if (f.type == static_cast<uint8_t>(pt::MsgType::stream_sample)) ++streams;
       if (f.type & pt::kReplyBit) {
         ++replies;
         last_status = f.payload[0];
+        last_bits = f.length >= 3 ? static_cast<uint16_t>(f.payload[1] | (f.payload[2] << 8)) : 0;
+        if (f.length == 36) pt::unpack_sample(f.payload + 1, 35, &last_sample);
       }
     }
   }
@@ -102,13 +112,13 @@ SimBoard* g_board = nullptr;
 pt::DeviceCore* g_core = nullptr;
 uint8_t g_seq = 0;
 
-uint8_t command(pt::MsgType type, const uint8_t* payload, uint8_t n) {
+uint8_t command_with_seq(pt::MsgType type, const uint8_t* payload, uint8_t n, uint8_t seq) {
   SimBoard& board = *g_board;
   pt::DeviceCore& core = *g_core;
   pt::Frame f{};
   f.version = pt::kProtocolVersion;
   f.type = static_cast<uint8_t>(type);
-  f.seq = ++g_seq;  // a new seq per command: a repeated one is answered from the reply cache
+  f.seq = seq;
   f.length = n;
   for (uint8_t k = 0; k < n; ++k) f.payload[k] = payload[k];
   uint8_t buf[pt::kMaxEncoded];
@@ -117,6 +127,9 @@ uint8_t command(pt::MsgType type, const uint8_t* payload, uint8_t n) {
   for (size_t k = 0; k < m; ++k) core.on_byte(buf[k]);
   return board.last_status;
 }
+
+// A new seq per command: a repeated one is answered from the reply cache.
+uint8_t command(pt::MsgType type, const uint8_t* payload, uint8_t n) { return command_with_seq(type, payload, n, ++g_seq); }
 
 void run(uint32_t ms) {
   SimBoard& board = *g_board;
@@ -221,6 +234,76 @@ void device_checks() {
   board.object[1] = 14908;
   run(16);
   CHECK(command(pt::MsgType::clear_fault, nullptr, 0) == 0 && core.fault_bits() == 0, "CLEAR_FAULT once cool");
+
+  // Issue 11. The envelope: a configuration may tighten the limits, never widen them.
+  pt::pack_config(pt::default_config(), cfg, sizeof(cfg));
+  CHECK(command(pt::MsgType::set_config, cfg, 12) == 0 && core.config().slew_limit == 0, "SET_CONFIG defaults");
+  pt::Config wide = core.config();
+  wide.t_max_raw = 65535;
+  wide.t_min_raw = 0;
+  wide.lease_max_ms = 65535;
+  pt::pack_config(wide, cfg, sizeof(cfg));
+  CHECK(command(pt::MsgType::set_config, cfg, 12) == static_cast<uint8_t>(pt::Status::bad_value) &&
+            core.config().t_max_raw == 17158,
+        "SET_CONFIG cannot switch the interlocks off");
+  wide = core.config();
+  wide.t_max_raw = pt::kEnvelopeTMaxRaw + 1;
+  pt::pack_config(wide, cfg, sizeof(cfg));
+  CHECK(command(pt::MsgType::set_config, cfg, 12) == static_cast<uint8_t>(pt::Status::bad_value), "t_max above the envelope");
+  wide = core.config();
+  wide.stale_ms = pt::kEnvelopeStaleMaxMs + 1;
+  pt::pack_config(wide, cfg, sizeof(cfg));
+  CHECK(command(pt::MsgType::set_config, cfg, 12) == static_cast<uint8_t>(pt::Status::bad_value), "stale_ms above the envelope");
+
+  // A refused CLEAR_FAULT names the conditions that still hold, not every latched bit.
+  board.object[2] = 17159;
+  run(16);
+  board.object[2] = 14908;
+  board.object[1] = 13907;
+  run(16);
+  CHECK(command(pt::MsgType::clear_fault, nullptr, 0) == static_cast<uint8_t>(pt::Status::faulted) &&
+            board.last_bits == pt::fault_under_temperature &&
+            core.fault_bits() == (pt::fault_over_temperature | pt::fault_under_temperature),
+        "refused CLEAR_FAULT returns what still holds");
+  board.object[1] = 14908;
+  run(16);
+  CHECK(command(pt::MsgType::clear_fault, nullptr, 0) == 0, "CLEAR_FAULT after both");
+
+  // Exactly-once retries compare the payload, not its CRC: these two share the CRC 0x6A1B.
+  const uint8_t a[6] = {0x14, 0x00, 0x14, 0x00, 0xE8, 0x03};
+  const uint8_t b[6] = {0x4C, 0xFF, 0xEC, 0xFF, 0x53, 0x00};
+  CHECK(pt::crc16_ccitt_false(a, 6) == 0x6A1B && pt::crc16_ccitt_false(b, 6) == 0x6A1B, "CRC collision pair");
+  CHECK(command(pt::MsgType::arm, nullptr, 0) == 0, "ARM again");
+  const uint8_t same = ++g_seq;
+  CHECK(command_with_seq(pt::MsgType::set_and_read, a, 6, same) == 0 && board.out[0] == 20, "first of the pair");
+  CHECK(command_with_seq(pt::MsgType::set_and_read, b, 6, same) == 0 && board.out[0] == -180 && board.out[1] == -20 &&
+            core.duplicates() == 0,
+        "same seq, same CRC, other payload: executed");
+  CHECK(command_with_seq(pt::MsgType::set_and_read, b, 6, same) == 0 && core.duplicates() == 1, "a true repeat is cached");
+
+  // A sensor frozen through a sustained step of its Peltier is stuck: fault, outputs cut.
+  so.u1 = 200;
+  so.u2 = 0;
+  so.lease_ms = 6000;
+  pt::pack_set_out(so, p, sizeof(p));
+  CHECK(command(pt::MsgType::set_out, p, 6) == 0, "SET_OUT step");
+  run(pt::kStuckWindowMs - 1);
+  CHECK(core.fault_bits() == 0, "not judged before the window ends");
+  run(1);
+  CHECK(core.fault_bits() == pt::fault_sensor_stuck && board.out[0] == 0 && board.last_fault_frame == pt::fault_sensor_stuck,
+        "stuck sensor trips");
+  CHECK(command(pt::MsgType::clear_fault, nullptr, 0) == 0, "CLEAR_FAULT forgets the stuck verdict");
+
+  // A sensor never read since boot is flagged unread and stale, and its 0 trips nothing.
+  board.fail[3] = true;
+  core.begin();
+  CHECK(command(pt::MsgType::sample, nullptr, 0) == 0 && board.last_sample.object_raw[3] == 0 &&
+            board.last_sample.sensor_flags[3] == (pt::sensor_read_error | pt::sensor_stale | pt::sensor_unread) &&
+            board.last_sample.sensor_flags[0] == pt::sensor_ok && board.last_sample.object_raw[0] == 14908,
+        "first reply: every sensor read, the unread one flagged");
+  run(20);
+  CHECK((core.fault_bits() & pt::fault_under_temperature) == 0, "no interlock on a placeholder");
+  CHECK(command(pt::MsgType::diagnostics, nullptr, 0) == 0, "DIAGNOSTICS");
 }
 
 // Stack high-water mark: paint the free RAM between the static data and the stack at start,

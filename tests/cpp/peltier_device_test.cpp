@@ -259,12 +259,14 @@ TEST_F(Device, SampleCarriesCachedReadingsTimeAndCounter) {
 }
 
 TEST_F(Device, SensorRoundRobinOneReadPerPeriod) {
-  // Many polls per millisecond: still one read every kSensorPeriodMs, sensors in turn.
+  // begin() read every sensor once at t = 0; then, with many polls per millisecond, still one
+  // read every kSensorPeriodMs from t = kSensorPeriodMs on, sensors in turn.
+  ASSERT_EQ(board.reads.size(), static_cast<size_t>(pt::kSensors));
   for (uint32_t t = 0; t < 1000; ++t) {
     for (int k = 0; k < 7; ++k) core.poll();
     ++board.now;
   }
-  ASSERT_EQ(board.reads.size(), 1000u / pt::kSensorPeriodMs);
+  ASSERT_EQ(board.reads.size(), pt::kSensors + 1000u / pt::kSensorPeriodMs - 1);
   for (size_t k = 0; k < board.reads.size(); ++k) EXPECT_EQ(board.reads[k], k % pt::kSensors);
 }
 
@@ -690,4 +692,290 @@ TEST_F(Device, RepeatedCommandIsAnsweredFromTheReplyCache) {
   for (size_t k = 0; k < m; ++k) core.on_byte(buf[k]);
   EXPECT_EQ(core.applied(0), 20);
   EXPECT_EQ(core.duplicates(), 1u);
+}
+
+// Issue 11: the reply cache once keyed on the CRC-16 of the payload, so a different command
+// with the same seq and a colliding CRC was answered from the cache and never executed. These
+// two SET_AND_READ payloads (20, 20, 1000 ms and -180, -20, 83 ms) share the CRC 0x6A1B.
+TEST_F(Device, SameSeqAndSameCrcButAnotherPayloadIsExecuted) {
+  const Bytes a = {0x14, 0x00, 0x14, 0x00, 0xE8, 0x03};
+  const Bytes b = {0x4C, 0xFF, 0xEC, 0xFF, 0x53, 0x00};
+  ASSERT_EQ(pt::crc16_ccitt_false(a.data(), a.size()), 0x6A1B);
+  ASSERT_EQ(pt::crc16_ccitt_false(b.data(), b.size()), 0x6A1B);
+  arm();
+  const uint8_t same = ++seq;
+  const auto send = [&](const Bytes& payload) {
+    pt::Frame f{};
+    f.version = pt::kProtocolVersion;
+    f.type = static_cast<uint8_t>(pt::MsgType::set_and_read);
+    f.seq = same;
+    f.length = static_cast<uint8_t>(payload.size());
+    for (size_t k = 0; k < payload.size(); ++k) f.payload[k] = payload[k];
+    uint8_t buf[pt::kMaxEncoded];
+    const size_t n = pt::encode_frame(f, buf, sizeof(buf));
+    for (size_t k = 0; k < n; ++k) core.on_byte(buf[k]);
+    pt::Sample s{};
+    EXPECT_TRUE(pt::unpack_sample(board.frames.back().payload + 1, board.frames.back().length - 1u, &s));
+    return s;
+  };
+  const pt::Sample first = send(a);
+  EXPECT_EQ(first.applied[0], 20);
+  EXPECT_EQ(first.applied[1], 20);
+  const pt::Sample second = send(b);
+  EXPECT_EQ(core.duplicates(), 0u);
+  EXPECT_EQ(second.applied[0], -180);
+  EXPECT_EQ(second.applied[1], -20);
+  EXPECT_EQ(second.counter, first.counter + 1);
+  EXPECT_EQ(board.out[0], -180);
+  run(83);  // the second command's lease, 83 ms, is the one in force
+  EXPECT_TRUE(core.lease_expired());
+  EXPECT_EQ(board.out[0], 0);
+}
+
+// docs/protocol.md: a refused CLEAR_FAULT answers faulted with the conditions that still hold
+// (what the host must wait for), not every latched bit.
+TEST_F(Device, RefusedClearFaultReportsTheConditionsThatStillHold) {
+  run(20);
+  board.object[2] = 17159;  // over T_max
+  run(20);
+  ASSERT_EQ(core.fault_bits(), pt::fault_over_temperature);
+  board.object[2] = kRoom;  // cooled again ...
+  board.object[1] = 13907;  // ... but another sensor is now below T_min
+  run(20);
+  ASSERT_EQ(core.fault_bits(), pt::fault_over_temperature | pt::fault_under_temperature);
+  const pt::Frame r = command(pt::MsgType::clear_fault);
+  EXPECT_EQ(status(r), pt::Status::faulted);
+  ASSERT_EQ(r.length, 3);
+  EXPECT_EQ(r.payload[1] | (r.payload[2] << 8), pt::fault_under_temperature);
+  EXPECT_EQ(core.fault_bits(), pt::fault_over_temperature | pt::fault_under_temperature);  // nothing changed
+  // Other refusals while latched still carry the latched bits.
+  const pt::Frame arm_reply = command(pt::MsgType::arm);
+  ASSERT_EQ(arm_reply.length, 3);
+  EXPECT_EQ(arm_reply.payload[1] | (arm_reply.payload[2] << 8), pt::fault_over_temperature | pt::fault_under_temperature);
+}
+
+// Issue 11: SET_CONFIG with t_max 65535, t_min 0 and a 65.5 s lease used to be accepted, which
+// switched the temperature interlocks off. The compile-time envelope (docs/protocol.md, Config)
+// lets a configuration tighten the limits, never widen them: outside it is bad_value, and
+// nothing changes.
+TEST_F(Device, SetConfigCannotWidenTheSafetyEnvelope) {
+  const pt::Config good = hello_config();
+  pt::Config wide = good;
+  wide.t_max_raw = 65535;
+  wide.t_min_raw = 0;
+  wide.lease_max_ms = 65535;
+  EXPECT_EQ(status(set_config(wide)), pt::Status::bad_value);
+  // Each widening alone is refused, one count past the documented bound.
+  pt::Config c = good;
+  c.t_max_raw = 17659;  // 80.03 degC, above the envelope's 80.01 degC (17658)
+  EXPECT_EQ(status(set_config(c)), pt::Status::bad_value);
+  c = good;
+  c.t_min_raw = 13657;  // -0.01 degC, below the envelope's 0.01 degC (13658)
+  EXPECT_EQ(status(set_config(c)), pt::Status::bad_value);
+  c = good;
+  c.lease_max_ms = 10001;
+  EXPECT_EQ(status(set_config(c)), pt::Status::bad_value);
+  c = good;
+  c.stale_ms = 1001;
+  EXPECT_EQ(status(set_config(c)), pt::Status::bad_value);
+  const pt::Config now = hello_config();
+  EXPECT_EQ(now.t_max_raw, good.t_max_raw);
+  EXPECT_EQ(now.t_min_raw, good.t_min_raw);
+  EXPECT_EQ(now.lease_max_ms, good.lease_max_ms);
+  EXPECT_EQ(now.stale_ms, good.stale_ms);
+  // The envelope's own bounds are accepted (tightening is always allowed), and they are the
+  // constants the firmware is built with.
+  c = good;
+  c.t_max_raw = pt::kEnvelopeTMaxRaw;
+  c.t_min_raw = pt::kEnvelopeTMinRaw;
+  c.lease_max_ms = pt::kEnvelopeLeaseMaxMs;
+  c.stale_ms = pt::kEnvelopeStaleMaxMs;
+  EXPECT_EQ(status(set_config(c)), pt::Status::ok);
+  EXPECT_EQ(pt::kEnvelopeTMaxRaw, 17658);
+  EXPECT_EQ(pt::kEnvelopeTMinRaw, 13658);
+  EXPECT_EQ(pt::kEnvelopeLeaseMaxMs, 10000);
+  EXPECT_EQ(pt::kEnvelopeStaleMaxMs, 1000);
+  // With the widest configuration the interlock still trips just above 80.01 degC.
+  run(20);
+  board.object[0] = 17659;
+  run(20);
+  EXPECT_EQ(core.fault_bits(), pt::fault_over_temperature);
+}
+
+// Issue 11: before its first read a sensor reported temperature 0 (-273.15 degC) with flags 0,
+// which a host took for a reading. The core now reads every sensor once in begin(), before the
+// BOOT frame, and a sensor that has never been read is flagged stale and unread.
+TEST_F(Device, EverySensorIsReadBeforeTheFirstReply) {
+  EXPECT_EQ(board.reads.size(), static_cast<size_t>(pt::kSensors));
+  const pt::Sample s = sample();  // at device time 0, before any poll()
+  EXPECT_EQ(s.device_time_ms, 0u);
+  for (int k = 0; k < pt::kSensors; ++k) {
+    EXPECT_EQ(s.object_raw[k], kRoom) << k;
+    EXPECT_EQ(s.ambient_raw[k], kRoom - 50) << k;
+    EXPECT_EQ(s.sensor_flags[k], pt::sensor_ok) << k;
+  }
+}
+
+TEST_F(Device, ASensorNeverReadIsFlaggedUnreadAndStaleAndTripsNothingOnItsZero) {
+  board.fail[1] = true;
+  core.begin();
+  pt::Sample s = sample();
+  EXPECT_EQ(s.object_raw[1], 0);
+  EXPECT_EQ(s.sensor_flags[1], pt::sensor_read_error | pt::sensor_stale | pt::sensor_unread);
+  EXPECT_EQ(s.sensor_flags[0], pt::sensor_ok);
+  // Its placeholder 0 is not a reading: no under-temperature fault (the interlocks act on
+  // readings only), while the read errors and the staleness still trip as documented.
+  run(100);
+  EXPECT_EQ(core.fault_bits() & pt::fault_under_temperature, 0);
+  EXPECT_EQ(core.fault_bits(), pt::fault_sensor_error);
+  // A first good read clears the unread and stale flags.
+  board.fail[1] = false;
+  run(16);
+  s = sample();
+  EXPECT_EQ(s.sensor_flags[1], pt::sensor_ok);
+  EXPECT_EQ(s.object_raw[1], kRoom);
+}
+
+// Issue 11: a frozen sensor (the emulator's stuck_sensor) was never detected. A sustained step
+// of at least kStuckStepCounts on a Peltier must move the object reading of each of its two
+// sensors (0, 1 for u1; 2, 3 for u2) by at least one count within kStuckWindowMs.
+TEST_F(Device, AReadingThatDoesNotMoveAfterASustainedStepIsStuck) {
+  run(20);
+  arm();
+  board.object[1] = kRoom + 3;  // sensor 1 is frozen at another value than the rest
+  run(16);
+  ASSERT_EQ(set_out(200, 0, 2000), pt::Status::ok);
+  const uint32_t step_at = board.now;
+  // Sensors 2 and 3 (on u2, not driven) never move either: they are not judged.
+  for (int k = 0; k < 4; ++k) {
+    run(1000);
+    ASSERT_EQ(set_out(200, 0, 2000), pt::Status::ok) << k;
+  }
+  run(pt::kStuckWindowMs - 4000 - 1);
+  EXPECT_EQ(core.fault_bits(), 0) << "judged before the window ended";
+  run(1);
+  EXPECT_EQ(board.now - step_at, pt::kStuckWindowMs);
+  EXPECT_EQ(core.fault_bits(), pt::fault_sensor_stuck);
+  EXPECT_EQ(board.out[0], 0);
+  EXPECT_FALSE(core.armed());
+  const auto faults = unsolicited(pt::MsgType::fault);
+  ASSERT_EQ(faults.size(), 1u);
+  pt::FaultInfo info{};
+  ASSERT_TRUE(pt::unpack_fault(faults[0].payload, faults[0].length, &info));
+  EXPECT_EQ(info.fault_bits, pt::fault_sensor_stuck);
+  EXPECT_EQ(info.sensor, 0);
+  EXPECT_EQ(info.raw_value, kRoom);
+  const pt::Sample s = sample();
+  EXPECT_EQ(s.sensor_flags[0], pt::sensor_stuck);  // a good read, but not "ok"
+  EXPECT_EQ(s.sensor_flags[1], pt::sensor_stuck);
+  EXPECT_EQ(s.sensor_flags[2], pt::sensor_ok);
+  EXPECT_EQ(s.sensor_flags[3], pt::sensor_ok);
+  // The verdict cannot be re-checked without another step: CLEAR_FAULT forgets it.
+  EXPECT_EQ(status(command(pt::MsgType::clear_fault)), pt::Status::ok);
+  EXPECT_EQ(sample().sensor_flags[0], pt::sensor_ok);
+  // The next sustained step judges again. The cut from 200 to 0 was a step of u1 too: its
+  // sensors move now, so only u2's sensors stay frozen.
+  board.object[0] = kRoom + 1;
+  board.object[1] = kRoom + 4;
+  arm();
+  ASSERT_EQ(set_out(0, -150, 6000), pt::Status::ok);
+  run(pt::kStuckWindowMs);
+  EXPECT_EQ(core.fault_bits(), pt::fault_sensor_stuck);
+  EXPECT_EQ(sample().sensor_flags[3], pt::sensor_stuck);
+  EXPECT_EQ(sample().sensor_flags[0], pt::sensor_ok);
+}
+
+TEST_F(Device, ReadingsThatMoveOrStepsThatAreNotSustainedAreNotStuck) {
+  run(20);
+  arm();
+  // Each sensor of u1 moves by one count once, late in the window: not stuck.
+  ASSERT_EQ(set_out(-120, 0, 6000), pt::Status::ok);
+  run(pt::kStuckWindowMs - 100);
+  board.object[0] = kRoom - 1;
+  board.object[1] = kRoom + 1;
+  run(200);
+  EXPECT_EQ(core.fault_bits(), 0);
+  // After the window a steady drive with steady readings is not judged again.
+  ASSERT_EQ(set_out(-120, 0, 10000), pt::Status::ok);
+  run(9000, 5);  // within the lease: its expiry would be a step back to 0
+  ASSERT_EQ(set_out(-120, 0, 10000), pt::Status::ok);
+  EXPECT_EQ(core.fault_bits(), 0);
+  // A pulse that comes back within half a step of where it started is no sustained step.
+  ASSERT_EQ(set_out(0, 0, 10000), pt::Status::ok);  // a step back to 0 is itself a step ...
+  run(100);
+  ASSERT_EQ(set_out(-120, 0, 10000), pt::Status::ok);  // ... abandoned by the return to -120
+  run(9000, 5);
+  EXPECT_EQ(core.fault_bits(), 0);
+  // A step smaller than kStuckStepCounts is not judged.
+  ASSERT_EQ(set_out(-120 + pt::kStuckStepCounts - 1, 0, 10000), pt::Status::ok);
+  run(9000, 5);
+  EXPECT_EQ(core.fault_bits(), 0);
+  // Nor is one whose reading moves: the readings are steady here, so the same step is judged
+  // stuck when nothing moves (the check above was not vacuous).
+  ASSERT_EQ(set_out(-120 + pt::kStuckStepCounts, 0, 10000), pt::Status::ok);
+  run(pt::kStuckWindowMs, 5);
+  EXPECT_EQ(core.fault_bits(), pt::fault_sensor_stuck);
+}
+
+// DIAGNOSTICS (docs/protocol.md): the decoder's counters by kind, the frames, the repeats and
+// the compile-time envelope, so that a host can see what the line did to its commands.
+TEST_F(Device, DiagnosticsReportTheDecodeCountersAndTheEnvelope) {
+  // One fragment of each kind: overflow (70 non-zero bytes), COBS (code 05 with 2 bytes after
+  // it), too short (03 01 02 decodes to 2 bytes, fewer than header + CRC) and CRC.
+  for (int k = 0; k < 70; ++k) core.on_byte(0x11);
+  core.on_byte(0x00);
+  for (uint8_t b : {0x05, 0x01, 0x02, 0x00}) core.on_byte(b);
+  for (uint8_t b : {0x03, 0x01, 0x02, 0x00}) core.on_byte(b);
+  for (uint8_t b : {0x06, 0x01, 0x01, 0x07, 0x7A, 0xB9, 0x00}) core.on_byte(b);  // HELLO, CRC off by one bit
+  EXPECT_EQ(status(command(pt::MsgType::hello)), pt::Status::ok);
+  const pt::Frame r = command(pt::MsgType::diagnostics);
+  ASSERT_EQ(status(r), pt::Status::ok);
+  pt::Diagnostics d{};
+  ASSERT_TRUE(pt::unpack_diagnostics(r.payload + 1, r.length - 1u, &d));
+  EXPECT_EQ(d.decode_errors, 4u);
+  EXPECT_EQ(d.overflow_errors, 1);
+  EXPECT_EQ(d.cobs_errors, 1);
+  EXPECT_EQ(d.short_errors, 1);
+  EXPECT_EQ(d.crc_errors, 1);
+  EXPECT_EQ(d.frames_received, 2u);  // HELLO and this DIAGNOSTICS
+  EXPECT_EQ(d.duplicates, 0u);
+  EXPECT_EQ(d.rx_overruns, 0);
+  EXPECT_EQ(d.envelope_t_max_raw, 17658);
+  EXPECT_EQ(d.envelope_t_min_raw, 13658);
+  EXPECT_EQ(d.envelope_lease_max_ms, 10000);
+  EXPECT_EQ(d.envelope_stale_max_ms, 1000);
+  EXPECT_EQ(status(command(pt::MsgType::diagnostics, {0})), pt::Status::bad_length);
+}
+
+// The unsolicited counter restarts at every boot: BOOT always carries seq 0.
+TEST_F(Device, BootRestartsTheUnsolicitedSeq) {
+  EXPECT_EQ(board.frames[0].seq, 0);
+  ASSERT_EQ(status(command(pt::MsgType::stream, {10, 0})), pt::Status::ok);
+  run(35);
+  ASSERT_EQ(unsolicited(pt::MsgType::stream_sample).size(), 3u);
+  EXPECT_EQ(unsolicited(pt::MsgType::stream_sample).back().seq, 3);
+  core.begin();
+  EXPECT_EQ(board.frames.back().type, static_cast<uint8_t>(pt::MsgType::boot));
+  EXPECT_EQ(board.frames.back().seq, 0);
+}
+
+// The first STREAM sample comes one period after the command; a second STREAM replaces the
+// period and restarts the schedule from its own arrival.
+TEST_F(Device, ASecondStreamRestartsTheSchedule) {
+  const uint32_t t0 = board.now;
+  ASSERT_EQ(status(command(pt::MsgType::stream, {100, 0})), pt::Status::ok);
+  run(99);
+  EXPECT_TRUE(unsolicited(pt::MsgType::stream_sample).empty());
+  run(1);
+  ASSERT_EQ(unsolicited(pt::MsgType::stream_sample).size(), 1u);
+  run(30);
+  ASSERT_EQ(status(command(pt::MsgType::stream, {40, 0})), pt::Status::ok);  // at t0 + 130
+  run(200);
+  const auto s = unsolicited(pt::MsgType::stream_sample);
+  ASSERT_EQ(s.size(), 6u);  // t0 + 100, then t0 + 170, 210, 250, 290, 330
+  for (size_t k = 1; k < s.size(); ++k) {
+    pt::Sample x{};
+    ASSERT_TRUE(pt::unpack_sample(s[k].payload, s[k].length, &x));
+    EXPECT_EQ(x.device_time_ms, t0 + 130 + 40 * k);
+  }
 }

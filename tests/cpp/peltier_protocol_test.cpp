@@ -251,6 +251,11 @@ TEST(PeltierDecoder, ClassifiesErrorsAndResynchronises) {
   EXPECT_EQ(feed(bad), 0);
   EXPECT_EQ(dec.last_error(), pt::DecodeError::crc);
   EXPECT_EQ(dec.errors(), 4u);
+  for (pt::DecodeError kind : {pt::DecodeError::overflow, pt::DecodeError::cobs, pt::DecodeError::too_short,
+                               pt::DecodeError::crc}) {
+    EXPECT_EQ(dec.errors(kind), 1) << static_cast<int>(kind);
+  }
+  EXPECT_EQ(dec.errors(pt::DecodeError::none), 0);
   // Garbage without a delimiter before a frame is swallowed with it; the next one decodes.
   EXPECT_EQ(feed(cat({0x12, 0x34}, good)), 0);
   EXPECT_EQ(feed(good), 1);
@@ -367,6 +372,24 @@ TEST(PeltierPayload, ConfigHelloBootFaultLayouts) {
   ASSERT_TRUE(pt::unpack_fault(b, 9, &f2));
   EXPECT_EQ(f2.device_time_ms, 0x11223344u);
   EXPECT_FALSE(pt::unpack_fault(b, 10, &f2));
+}
+
+// The DIAGNOSTICS reply data, offset by offset as tabulated in docs/protocol.md.
+TEST(PeltierPayload, DiagnosticsLayout) {
+  pt::Diagnostics d{0x01020304u, 0x05060708u, 0x090A, 0x0B0C, 0x0D0E, 0x0F10, 0x11121314u, 0x1516,
+                    17658, 13658, 10000, 1000};
+  uint8_t b[40];
+  ASSERT_EQ(pt::pack_diagnostics(d, b, sizeof(b)), 30u);
+  EXPECT_EQ(Bytes(b, b + 30), Bytes({0x04, 0x03, 0x02, 0x01, 0x08, 0x07, 0x06, 0x05, 0x0A, 0x09, 0x0C, 0x0B,
+                                     0x0E, 0x0D, 0x10, 0x0F, 0x14, 0x13, 0x12, 0x11, 0x16, 0x15,
+                                     0xFA, 0x44, 0x5A, 0x35, 0x10, 0x27, 0xE8, 0x03}));
+  pt::Diagnostics e{};
+  ASSERT_TRUE(pt::unpack_diagnostics(b, 30, &e));
+  EXPECT_EQ(e.duplicates, 0x11121314u);
+  EXPECT_EQ(e.envelope_t_min_raw, 13658);
+  EXPECT_EQ(e.envelope_stale_max_ms, 1000);
+  EXPECT_FALSE(pt::unpack_diagnostics(b, 29, &e));
+  EXPECT_EQ(pt::pack_diagnostics(d, b, 29), 0u);
 }
 
 TEST(PeltierSmbusPec, MatchesPublishedValues) {

@@ -66,9 +66,22 @@ void DeviceCore::begin() {
     have_reading_[k] = false;
     last_good_ms_[k] = now;  // staleness counts from boot until a first good read
   }
+  for (int j = 0; j < kOutputs; ++j) {
+    stuck_ref_[j] = 0;
+    stuck_level_[j] = 0;
+    stuck_watch_[j] = false;
+  }
+  moved_ = 0;
+  stuck_ = 0;
   frames_received_ = 0;
   update_outputs(now);
+  // One reading of every sensor before the first frame, so that no reply carries a
+  // placeholder; a sensor whose read fails here stays flagged unread (and stale).
+  for (uint8_t k = 0; k < kSensors; ++k) read_sensor_now(k, now);
+  next_sensor_ms_ = now + kSensorPeriodMs;
+  update_flags(now);
 
+  unsolicited_seq_ = 0;  // every boot restarts the unsolicited counter: BOOT has seq 0
   BootInfo boot{};
   boot.protocol_version = kProtocolVersion;
   boot.firmware_major = kFirmwareMajor;
@@ -86,8 +99,13 @@ void DeviceCore::begin() {
 // keeps its phase. Only the last command is remembered (its header and payload CRC; the host
 // increments seq for every new command, so consecutive commands never share a seq).
 bool DeviceCore::is_repeat(const Frame& in) const {
-  return last_valid_ && in.version == last_version_ && in.type == last_type_ && in.seq == last_seq_ &&
-         in.length == last_length_ && crc16_ccitt_false(in.payload, in.length) == last_crc_;
+  if (!last_valid_ || in.version != last_version_ || in.type != last_type_ || in.seq != last_seq_ ||
+      in.length != last_length_) {
+    return false;
+  }
+  for (uint8_t k = 0; k < in.length; ++k)
+    if (in.payload[k] != last_payload_[k]) return false;
+  return true;
 }
 
 void DeviceCore::on_byte(uint8_t byte) {
@@ -104,7 +122,7 @@ void DeviceCore::on_byte(uint8_t byte) {
   last_type_ = in.type;
   last_seq_ = in.seq;
   last_length_ = in.length;
-  last_crc_ = crc16_ccitt_false(in.payload, in.length);
+  for (uint8_t k = 0; k < in.length; ++k) last_payload_[k] = in.payload[k];
   last_reply_length_ = 0;
   handle(in);
 }
@@ -112,6 +130,7 @@ void DeviceCore::on_byte(uint8_t byte) {
 void DeviceCore::poll() {
   const uint32_t now = hw_.millis();
   read_next_sensor(now);
+  check_stuck(now);
   check_interlocks(now);
   if (lease_active_ && reached(now, lease_deadline_ms_)) {
     lease_active_ = false;
@@ -139,8 +158,13 @@ void DeviceCore::read_next_sensor(uint32_t now) {
   if (reached(now, next_sensor_ms_)) next_sensor_ms_ = now + kSensorPeriodMs;
   const uint8_t k = next_sensor_;
   next_sensor_ = static_cast<uint8_t>((k + 1) % kSensors);
+  read_sensor_now(k, now);
+}
+
+void DeviceCore::read_sensor_now(uint8_t k, uint32_t now) {
   uint16_t object = 0, ambient = 0;
   if (hw_.read_sensor(k, &object, &ambient)) {
+    if (object != stuck_raw_[k]) moved_ = static_cast<uint8_t>(moved_ | (1u << k));
     object_raw_[k] = object;
     ambient_raw_[k] = ambient;
     have_reading_[k] = true;
@@ -148,6 +172,43 @@ void DeviceCore::read_next_sensor(uint32_t now) {
     last_good_ms_[k] = now;
   } else if (failures_[k] < 0xFF) {
     ++failures_[k];
+  }
+}
+
+// Sensors 0 and 1 sit on Peltier 1 (u1), sensors 2 and 3 on Peltier 2 (u2) (docs/protocol.md).
+// A sustained step of an output must move its sensors' readings: a window opens when the applied
+// output is kStuckStepCounts away from the level of the last window (0 at boot), runs for
+// kStuckWindowMs unless the output returns within half a step of that level, and at its end
+// every sensor of the output with a reading that never changed is stuck (latched until
+// CLEAR_FAULT, which cannot re-check it without a new step).
+void DeviceCore::check_stuck(uint32_t now) {
+  for (uint8_t j = 0; j < kOutputs; ++j) {
+    const int32_t u = applied_[j];
+    const int32_t from_ref = u - stuck_ref_[j];
+    const int32_t distance = from_ref < 0 ? -from_ref : from_ref;
+    const uint8_t mine = static_cast<uint8_t>(j == 0 ? 0x03u : 0x0Cu);
+    if (!stuck_watch_[j]) {
+      if (distance < kStuckStepCounts) continue;
+      stuck_watch_[j] = true;
+      stuck_start_ms_[j] = now;
+      stuck_level_[j] = static_cast<int16_t>(u);
+      moved_ = static_cast<uint8_t>(moved_ & ~mine);
+      for (uint8_t k = 0; k < kSensors; ++k)
+        if (mine & (1u << k)) stuck_raw_[k] = object_raw_[k];
+      continue;
+    }
+    if (distance < kStuckStepCounts / 2) {
+      stuck_watch_[j] = false;  // not sustained: the output came back
+      stuck_ref_[j] = static_cast<int16_t>(u);
+      continue;
+    }
+    if (static_cast<uint32_t>(now - stuck_start_ms_[j]) < kStuckWindowMs) continue;
+    stuck_watch_[j] = false;
+    stuck_ref_[j] = static_cast<int16_t>(u);
+    for (uint8_t k = 0; k < kSensors; ++k) {
+      const uint8_t bit = static_cast<uint8_t>(1u << k);
+      if ((mine & bit) && have_reading_[k] && !(moved_ & bit)) stuck_ = static_cast<uint8_t>(stuck_ | bit);
+    }
   }
 }
 
@@ -162,6 +223,7 @@ uint16_t DeviceCore::conditions(uint32_t now, uint8_t* sensor, uint16_t* value) 
     if (have_reading_[k] && object_raw_[k] < config_.t_min_raw) here |= fault_under_temperature;
     if (failures_[k] >= kSensorErrorLimit) here |= fault_sensor_error;
     if (static_cast<uint32_t>(now - last_good_ms_[k]) > config_.stale_ms) here |= fault_sensor_stale;
+    if (stuck_ & (1u << k)) here |= fault_sensor_stuck;
     if (here != 0 && *sensor == 0xFF) {
       *sensor = k;
       *value = object_raw_[k];
@@ -176,13 +238,7 @@ void DeviceCore::check_interlocks(uint32_t now) {
   uint16_t value = 0;
   const uint16_t bits = conditions(now, &sensor, &value);
   const uint16_t fresh = static_cast<uint16_t>(bits & ~fault_bits_);
-  for (uint8_t k = 0; k < kSensors; ++k) {
-    uint8_t f = 0;
-    if (failures_[k] > 0) f |= sensor_read_error;
-    if (static_cast<uint32_t>(now - last_good_ms_[k]) > config_.stale_ms) f |= sensor_stale;
-    if (have_reading_[k] && f == 0) f |= sensor_ok;
-    sensor_flags_[k] = f;
-  }
+  update_flags(now);
   if (fresh == 0) return;
   fault_bits_ = static_cast<uint16_t>(fault_bits_ | fresh);
   armed_ = false;
@@ -196,6 +252,19 @@ void DeviceCore::check_interlocks(uint32_t now) {
   uint8_t payload[kMaxPayload];
   const size_t n = pack_fault(info, payload, sizeof(payload));
   send(static_cast<uint8_t>(MsgType::fault), unsolicited_seq_++, payload, n);
+}
+
+// ok: a good last read of a current, unjudged reading; anything else says why not.
+void DeviceCore::update_flags(uint32_t now) {
+  for (uint8_t k = 0; k < kSensors; ++k) {
+    uint8_t f = 0;
+    if (failures_[k] > 0) f |= sensor_read_error;
+    if (!have_reading_[k]) f |= sensor_stale | sensor_unread;
+    if (static_cast<uint32_t>(now - last_good_ms_[k]) > config_.stale_ms) f |= sensor_stale;
+    if (stuck_ & (1u << k)) f |= sensor_stuck;
+    if (f == 0) f = sensor_ok;
+    sensor_flags_[k] = f;
+  }
 }
 
 // Safety paths bypass the slew limit: the outputs drop to 0 at once.
@@ -317,6 +386,7 @@ bool DeviceCore::accept_set_out(const Frame& in, uint32_t now) {
   lease_active_ = true;
   lease_expired_ = false;
   update_outputs(now);
+  check_stuck(now);  // a step's window starts when the command applies it
   return true;
 }
 
@@ -391,8 +461,9 @@ void DeviceCore::handle(const Frame& in) {
     case static_cast<uint8_t>(MsgType::set_config): {
       Config c{};
       if (!unpack_config(in.payload, in.length, &c)) break;
-      if (c.t_min_raw >= c.t_max_raw || c.lease_min_ms < kLeaseFloorMs || c.lease_min_ms > c.lease_max_ms ||
-          c.stale_ms < kStaleFloorMs) {
+      if (c.t_min_raw >= c.t_max_raw || c.t_max_raw > kEnvelopeTMaxRaw || c.t_min_raw < kEnvelopeTMinRaw ||
+          c.lease_min_ms < kLeaseFloorMs || c.lease_min_ms > c.lease_max_ms || c.lease_max_ms > kEnvelopeLeaseMaxMs ||
+          c.stale_ms < kStaleFloorMs || c.stale_ms > kEnvelopeStaleMaxMs) {
         reply_status(in, Status::bad_value);
         return;
       }
@@ -405,12 +476,38 @@ void DeviceCore::handle(const Frame& in) {
       if (in.length != 0) break;
       uint8_t sensor = 0;
       uint16_t value = 0;
-      if (conditions(now, &sensor, &value) != 0) {
-        reply_status(in, Status::faulted);
+      // A stuck verdict cannot be re-checked without a step: clearing forgets it. Every other
+      // condition is evaluated on the current readings, and the refusal names what still holds.
+      const uint8_t stuck = stuck_;
+      stuck_ = 0;
+      const uint16_t holding = conditions(now, &sensor, &value);
+      if (holding != 0) {
+        stuck_ = stuck;
+        const uint8_t bits[2] = {static_cast<uint8_t>(holding & 0xFFu), static_cast<uint8_t>(holding >> 8)};
+        reply(in, Status::faulted, bits, 2);
         return;
       }
       fault_bits_ = 0;
+      update_flags(now);
       reply_status(in, Status::ok);
+      return;
+    }
+    case static_cast<uint8_t>(MsgType::diagnostics): {
+      if (in.length != 0) break;
+      Diagnostics d{};
+      d.frames_received = frames_received_;
+      d.decode_errors = decoder_.errors();
+      d.overflow_errors = decoder_.errors(DecodeError::overflow);
+      d.cobs_errors = decoder_.errors(DecodeError::cobs);
+      d.short_errors = decoder_.errors(DecodeError::too_short);
+      d.crc_errors = decoder_.errors(DecodeError::crc);
+      d.duplicates = duplicates_;
+      d.rx_overruns = hw_.rx_overruns();
+      d.envelope_t_max_raw = kEnvelopeTMaxRaw;
+      d.envelope_t_min_raw = kEnvelopeTMinRaw;
+      d.envelope_lease_max_ms = kEnvelopeLeaseMaxMs;
+      d.envelope_stale_max_ms = kEnvelopeStaleMaxMs;
+      reply(in, Status::ok, data, pack_diagnostics(d, data, sizeof(data)));
       return;
     }
     default:

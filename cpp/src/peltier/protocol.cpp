@@ -16,6 +16,7 @@ constexpr size_t kConfigSize = 1 + 1 + 2 + 2 + 2 + 2 + 2;
 constexpr size_t kHelloSize = 1 + 3 + 4 + kSensors + kConfigSize + 1;
 constexpr size_t kBootSize = 5;
 constexpr size_t kFaultSize = 2 + 4 + 1 + 2;
+constexpr size_t kDiagnosticsSize = 4 + 4 + 4 * 2 + 4 + 2 + 4 * 2;
 static_assert(kSampleSize + 1 <= kMaxPayload, "a status byte and a Sample must fit a frame");
 static_assert(kHelloSize + 1 <= kMaxPayload, "a status byte and a HelloInfo must fit a frame");
 
@@ -215,6 +216,8 @@ bool FrameDecoder::push(uint8_t byte) {
   last_error_ = error;
   if (error != DecodeError::none) {
     ++errors_;
+    uint16_t& kind = by_kind_[static_cast<uint8_t>(error) - 1u];
+    if (kind != 0xFFFFu) ++kind;
     return false;
   }
   frame_.version = raw[0];
@@ -225,11 +228,16 @@ bool FrameDecoder::push(uint8_t byte) {
   return true;
 }
 
+uint16_t FrameDecoder::errors(DecodeError kind) const {
+  return kind == DecodeError::none ? 0 : by_kind_[static_cast<uint8_t>(kind) - 1u];
+}
+
 void FrameDecoder::reset() {
   used_ = 0;
   overflowed_ = false;
   last_error_ = DecodeError::none;
   errors_ = 0;
+  for (uint16_t& k : by_kind_) k = 0;
 }
 
 size_t pack_set_out(const SetOut& v, uint8_t* out, size_t capacity) {
@@ -359,6 +367,42 @@ bool unpack_fault(const uint8_t* in, size_t n, FaultInfo* v) {
   v->device_time_ms = r.u32();
   v->sensor = r.u8();
   v->raw_value = r.u16();
+  return true;
+}
+
+size_t pack_diagnostics(const Diagnostics& v, uint8_t* out, size_t capacity) {
+  if (capacity < kDiagnosticsSize) return 0;
+  Writer w{out};
+  w.u32(v.frames_received);
+  w.u32(v.decode_errors);
+  w.u16(v.overflow_errors);
+  w.u16(v.cobs_errors);
+  w.u16(v.short_errors);
+  w.u16(v.crc_errors);
+  w.u32(v.duplicates);
+  w.u16(v.rx_overruns);
+  w.u16(v.envelope_t_max_raw);
+  w.u16(v.envelope_t_min_raw);
+  w.u16(v.envelope_lease_max_ms);
+  w.u16(v.envelope_stale_max_ms);
+  return kDiagnosticsSize;
+}
+
+bool unpack_diagnostics(const uint8_t* in, size_t n, Diagnostics* v) {
+  if (n != kDiagnosticsSize) return false;
+  Reader r{in};
+  v->frames_received = r.u32();
+  v->decode_errors = r.u32();
+  v->overflow_errors = r.u16();
+  v->cobs_errors = r.u16();
+  v->short_errors = r.u16();
+  v->crc_errors = r.u16();
+  v->duplicates = r.u32();
+  v->rx_overruns = r.u16();
+  v->envelope_t_max_raw = r.u16();
+  v->envelope_t_min_raw = r.u16();
+  v->envelope_lease_max_ms = r.u16();
+  v->envelope_stale_max_ms = r.u16();
   return true;
 }
 

@@ -20,6 +20,8 @@ class Hardware {
   virtual uint32_t board_id() = 0;
   virtual uint8_t sensor_address(uint8_t index) = 0;
   virtual ResetCause reset_cause() = 0;
+  // Bytes the receive buffer dropped because it was full (DIAGNOSTICS); 0 where none can be.
+  virtual uint16_t rx_overruns() { return 0; }
 
  protected:
   ~Hardware() = default;
@@ -36,6 +38,19 @@ constexpr uint16_t kStreamMinMs = 10;       // STREAM period bounds (0 stops str
 constexpr uint16_t kStreamMaxMs = 60000;
 constexpr uint16_t kLeaseFloorMs = 5;       // SET_CONFIG may not set lease_min_ms below it
 constexpr uint16_t kStaleFloorMs = 50;      // nor stale_ms below it (a sweep is 16 ms)
+
+// The safety envelope, fixed when the firmware is built (docs/protocol.md, Config): SET_CONFIG
+// may tighten these limits but never widen them (bad_value outside, nothing changes).
+constexpr uint16_t kEnvelopeTMaxRaw = 17658;     // 353.16 K = 80.01 degC: the highest t_max_raw
+constexpr uint16_t kEnvelopeTMinRaw = 13658;     // 273.16 K = 0.01 degC: the lowest t_min_raw
+constexpr uint16_t kEnvelopeLeaseMaxMs = 10000;  // the longest lease_max_ms
+constexpr uint16_t kEnvelopeStaleMaxMs = 1000;   // the longest stale_ms
+
+// Stuck-sensor check (docs/protocol.md, Interlocks): a sustained step of at least
+// kStuckStepCounts on an output must move each of its two sensors' object readings by a count
+// within kStuckWindowMs; a step is abandoned when the output comes back within half of it.
+constexpr int16_t kStuckStepCounts = 100;
+constexpr uint16_t kStuckWindowMs = 5000;
 
 // The defaults in force after begin(): output_limit 255, slew_limit 0 (none), T_max 70 degC,
 // T_min 5 degC, leases 10 .. 10000 ms, stale after 500 ms.
@@ -83,9 +98,12 @@ class DeviceCore {
   bool accept_set_out(const Frame& in, uint32_t now);
   uint16_t conditions(uint32_t now, uint8_t* sensor, uint16_t* value) const;
   void check_interlocks(uint32_t now);
+  void check_stuck(uint32_t now);
   void cut_outputs();
   void update_outputs(uint32_t now);
   void read_next_sensor(uint32_t now);
+  void read_sensor_now(uint8_t k, uint32_t now);
+  void update_flags(uint32_t now);
 
   Hardware& hw_;
   FrameDecoder decoder_;
@@ -112,11 +130,22 @@ class DeviceCore {
   uint8_t failures_[kSensors] = {0, 0, 0, 0};
   bool have_reading_[kSensors] = {false, false, false, false};
   uint32_t last_good_ms_[kSensors] = {0, 0, 0, 0};
+  // Stuck-sensor check: per output the level a step is measured from, whether a window runs,
+  // its start and the level at its start; per sensor the reading at the start of its output's
+  // window. Bit masks over the sensors: moved during the window, judged stuck.
+  int16_t stuck_ref_[kOutputs] = {0, 0};
+  int16_t stuck_level_[kOutputs] = {0, 0};
+  bool stuck_watch_[kOutputs] = {false, false};
+  uint32_t stuck_start_ms_[kOutputs] = {0, 0};
+  uint16_t stuck_raw_[kSensors] = {0, 0, 0, 0};
+  uint8_t moved_ = 0;
+  uint8_t stuck_ = 0;
   uint32_t frames_received_ = 0;
-  // Exactly-once replies: the last command's identity and its encoded reply.
+  // Exactly-once replies: the last command (header and payload itself: a CRC match is not
+  // identity) and its encoded reply.
   bool last_valid_ = false;
   uint8_t last_version_ = 0, last_type_ = 0, last_seq_ = 0, last_length_ = 0;
-  uint16_t last_crc_ = 0;  // CRC-16 of the last command's payload
+  uint8_t last_payload_[kMaxPayload] = {};
   uint8_t last_reply_[kMaxEncoded] = {};
   size_t last_reply_length_ = 0;
   uint32_t duplicates_ = 0;

@@ -36,6 +36,7 @@ enum class MsgType : uint8_t {
   stream = 0x07,        // payload u16 period_ms (0 stops); samples arrive as stream_sample
   set_config = 0x08,    // payload Config; reply: status + Config as applied
   clear_fault = 0x09,
+  diagnostics = 0x0A,   // reply: status + Diagnostics (link counters and the safety envelope)
   // Unsolicited device -> host frames (seq is the device's own counter).
   boot = 0x40,          // payload BootInfo
   fault = 0x41,         // payload FaultInfo, sent when a fault latches
@@ -58,13 +59,16 @@ enum FaultBit : uint16_t {
   fault_over_temperature = 1u << 0,
   fault_under_temperature = 1u << 1,
   fault_sensor_error = 1u << 2,
-  fault_sensor_stale = 1u << 3
+  fault_sensor_stale = 1u << 3,
+  fault_sensor_stuck = 1u << 4   // a reading did not move after a sustained step of its Peltier
 };
 // Per-sensor flags in a Sample.
 enum SensorFlag : uint8_t {
   sensor_ok = 1u << 0,
   sensor_read_error = 1u << 1,   // last read failed (bus timeout or PEC mismatch)
-  sensor_stale = 1u << 2         // no good read for longer than Config::stale_ms
+  sensor_stale = 1u << 2,        // not a current reading: none for longer than stale_ms, or never
+  sensor_unread = 1u << 3,       // never read since boot: the temperature fields are 0, not a reading
+  sensor_stuck = 1u << 4         // judged frozen (fault_sensor_stuck) until CLEAR_FAULT
 };
 // State bits in a Sample.
 enum StateBit : uint8_t {
@@ -123,6 +127,22 @@ struct FaultInfo {
   uint16_t raw_value;        // its reading
 };
 
+// The device's link counters since boot and the compile-time safety envelope (DIAGNOSTICS).
+struct Diagnostics {
+  uint32_t frames_received;   // valid frames decoded (repeats included)
+  uint32_t decode_errors;     // fragments dropped by the decoder, all kinds
+  uint16_t overflow_errors;   // ... longer than a frame can be (each saturates at 65535)
+  uint16_t cobs_errors;       // ... not a canonical COBS encoding
+  uint16_t short_errors;      // ... shorter than header + CRC
+  uint16_t crc_errors;        // ... with a CRC mismatch
+  uint32_t duplicates;        // repeated commands answered from the reply cache
+  uint16_t rx_overruns;       // bytes lost because the receive buffer was full (0 on the emulator)
+  uint16_t envelope_t_max_raw;     // the highest t_max_raw SET_CONFIG accepts
+  uint16_t envelope_t_min_raw;     // the lowest t_min_raw
+  uint16_t envelope_lease_max_ms;  // the longest lease_max_ms
+  uint16_t envelope_stale_max_ms;  // the longest stale_ms
+};
+
 // A decoded frame.
 struct Frame {
   uint8_t version;
@@ -157,6 +177,8 @@ class FrameDecoder {
   const Frame& frame() const { return frame_; }
   DecodeError last_error() const { return last_error_; }
   uint32_t errors() const { return errors_; }
+  // Errors of one kind since the last reset(), saturating at 65535 (0 for DecodeError::none).
+  uint16_t errors(DecodeError kind) const;
   void reset();
 
  private:
@@ -166,6 +188,7 @@ class FrameDecoder {
   Frame frame_{};
   DecodeError last_error_ = DecodeError::none;
   uint32_t errors_ = 0;
+  uint16_t by_kind_[4] = {0, 0, 0, 0};  // overflow, cobs, too_short, crc
 };
 
 // Payload (de)serialisation, little-endian. pack_* return the bytes written (0 if capacity is
@@ -182,6 +205,8 @@ size_t pack_boot(const BootInfo& v, uint8_t* out, size_t capacity);
 bool unpack_boot(const uint8_t* in, size_t n, BootInfo* v);
 size_t pack_fault(const FaultInfo& v, uint8_t* out, size_t capacity);
 bool unpack_fault(const uint8_t* in, size_t n, FaultInfo* v);
+size_t pack_diagnostics(const Diagnostics& v, uint8_t* out, size_t capacity);
+bool unpack_diagnostics(const uint8_t* in, size_t n, Diagnostics* v);
 
 }  // namespace peltier
 }  // namespace fracpp

@@ -3,6 +3,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -21,10 +22,13 @@ namespace {
 using namespace fracpp::peltier;
 
 // Exception types live for the interpreter's lifetime (never decref'd at shutdown).
-py::array_t<double> celsius_array(const uint16_t (&raw)[kSensors]) {
+// A sensor never read since boot has no temperature (its raw 0 is a placeholder): NaN.
+py::array_t<double> celsius_array(const uint16_t (&raw)[kSensors], const uint8_t (&flags)[kSensors]) {
   py::array_t<double> a(kSensors);
   auto v = a.mutable_unchecked<1>();
-  for (int k = 0; k < kSensors; ++k) v(k) = raw_to_celsius(raw[k]);
+  for (int k = 0; k < kSensors; ++k) {
+    v(k) = (flags[k] & sensor_unread) ? std::numeric_limits<double>::quiet_NaN() : raw_to_celsius(raw[k]);
+  }
   a.attr("setflags")(false);
   return a;
 }
@@ -143,13 +147,14 @@ FaultPlan parse_faults(const py::object& faults) {
     else if (key == "reset_at_s") f.reset_at_s = v.cast<double>();
     else if (key == "stuck_sensor") f.stuck_sensor = require_int_range<int>(v, 0, 3, "faults['stuck_sensor']");
     else if (key == "stuck_at_s") f.stuck_at_s = v.cast<double>();
+    else if (key == "dead_sensor") f.dead_sensor = require_int_range<int>(v, 0, 3, "faults['dead_sensor']");
     else if (key == "over_temperature_at_s") f.over_temperature_at_s = v.cast<double>();
     else if (key == "over_temperature_for_s") f.over_temperature_for_s = v.cast<double>();
     else {
       throw std::invalid_argument(
           "faults: unknown key '" + key +
           "' (known: byte_drop, byte_corrupt, reply_delay_ms, reply_delay_prob, reset_at_s, stuck_sensor, "
-          "stuck_at_s, over_temperature_at_s, over_temperature_for_s)");
+          "stuck_at_s, dead_sensor, over_temperature_at_s, over_temperature_for_s)");
     }
   }
   f.validate();
@@ -166,10 +171,23 @@ void bind_peltier_host(py::module_& m) {
       .def_property_readonly("object_raw", [](const SampleFrame& s) { return tuple4(s.sample.object_raw); },
                              "Object temperatures, raw 0.02 K units.")
       .def_property_readonly("ambient_raw", [](const SampleFrame& s) { return tuple4(s.sample.ambient_raw); })
-      .def_property_readonly("object_c", [](const SampleFrame& s) { return celsius_array(s.sample.object_raw); },
-                             "Object temperatures in degC, array (4,).")
-      .def_property_readonly("ambient_c", [](const SampleFrame& s) { return celsius_array(s.sample.ambient_raw); })
-      .def_property_readonly("sensor_flags", [](const SampleFrame& s) { return tuple4(s.sample.sensor_flags); })
+      .def_property_readonly(
+          "object_c", [](const SampleFrame& s) { return celsius_array(s.sample.object_raw, s.sample.sensor_flags); },
+          "Object temperatures in degC, array (4,); NaN for a sensor never read since boot (flag unread).")
+      .def_property_readonly(
+          "ambient_c", [](const SampleFrame& s) { return celsius_array(s.sample.ambient_raw, s.sample.sensor_flags); },
+          "Die (ambient) temperatures in degC, array (4,); NaN for a sensor never read since boot.")
+      .def_property_readonly("sensor_flags", [](const SampleFrame& s) { return tuple4(s.sample.sensor_flags); },
+                             "Per sensor: bit 0 ok, 1 read_error, 2 stale, 3 unread (never read since boot), "
+                             "4 stuck (docs/protocol.md).")
+      .def_property_readonly(
+          "sensor_ok",
+          [](const SampleFrame& s) {
+            const auto& f = s.sample.sensor_flags;
+            return py::make_tuple((f[0] & sensor_ok) != 0, (f[1] & sensor_ok) != 0, (f[2] & sensor_ok) != 0,
+                                  (f[3] & sensor_ok) != 0);
+          },
+          "Per sensor: the reading is current and trusted (flag ok); use only these in a baseline or a fit.")
       .def_property_readonly("applied",
                              [](const SampleFrame& s) { return py::make_tuple(s.sample.applied[0], s.sample.applied[1]); })
       .def_property_readonly("fault_bits", [](const SampleFrame& s) { return s.sample.fault_bits; })
@@ -181,12 +199,45 @@ void bind_peltier_host(py::module_& m) {
                         ", counter=" + std::to_string(s.sample.counter) + ", object_c=[";
         for (int k = 0; k < kSensors; ++k) {
           char buf[32];
-          std::snprintf(buf, sizeof buf, "%s%.2f", k ? ", " : "", raw_to_celsius(s.sample.object_raw[k]));
+          if (s.sample.sensor_flags[k] & sensor_unread) {
+            std::snprintf(buf, sizeof buf, "%snan", k ? ", " : "");
+          } else {
+            std::snprintf(buf, sizeof buf, "%s%.2f", k ? ", " : "", raw_to_celsius(s.sample.object_raw[k]));
+          }
           r += buf;
         }
         r += "], applied=(" + std::to_string(s.sample.applied[0]) + ", " + std::to_string(s.sample.applied[1]) +
              "), fault_bits=" + std::to_string(s.sample.fault_bits) + ")";
         return r;
+      });
+
+  py::class_<Diagnostics>(m, "PeltierDiagnostics",
+                          "The device's link counters since boot and its compile-time safety envelope "
+                          "(DIAGNOSTICS, docs/protocol.md); read-only.")
+      .def_property_readonly("frames_received", [](const Diagnostics& d) { return d.frames_received; },
+                             "Valid frames the device decoded (repeats included).")
+      .def_property_readonly("decode_errors", [](const Diagnostics& d) { return d.decode_errors; },
+                             "Fragments the device's decoder dropped, all kinds.")
+      .def_property_readonly("overflow_errors", [](const Diagnostics& d) { return d.overflow_errors; })
+      .def_property_readonly("cobs_errors", [](const Diagnostics& d) { return d.cobs_errors; })
+      .def_property_readonly("short_errors", [](const Diagnostics& d) { return d.short_errors; })
+      .def_property_readonly("crc_errors", [](const Diagnostics& d) { return d.crc_errors; })
+      .def_property_readonly("duplicates", [](const Diagnostics& d) { return d.duplicates; },
+                             "Repeated commands answered from the reply cache.")
+      .def_property_readonly("rx_overruns", [](const Diagnostics& d) { return d.rx_overruns; },
+                             "Bytes lost because the device's receive buffer was full.")
+      .def_property_readonly("envelope_t_max_c", [](const Diagnostics& d) { return raw_to_celsius(d.envelope_t_max_raw); },
+                             "The highest t_max_c a configuration may set, degC.")
+      .def_property_readonly("envelope_t_min_c", [](const Diagnostics& d) { return raw_to_celsius(d.envelope_t_min_raw); },
+                             "The lowest t_min_c a configuration may set, degC.")
+      .def_property_readonly("envelope_lease_max_ms", [](const Diagnostics& d) { return d.envelope_lease_max_ms; })
+      .def_property_readonly("envelope_stale_max_ms", [](const Diagnostics& d) { return d.envelope_stale_max_ms; })
+      .def("__repr__", [](const Diagnostics& d) {
+        return "PeltierDiagnostics(frames_received=" + std::to_string(d.frames_received) +
+               ", decode_errors=" + std::to_string(d.decode_errors) + " (overflow " + std::to_string(d.overflow_errors) +
+               ", cobs " + std::to_string(d.cobs_errors) + ", short " + std::to_string(d.short_errors) + ", crc " +
+               std::to_string(d.crc_errors) + "), duplicates=" + std::to_string(d.duplicates) +
+               ", rx_overruns=" + std::to_string(d.rx_overruns) + ")";
       });
 
   using Release = py::call_guard<py::gil_scoped_release>;
@@ -279,6 +330,9 @@ void bind_peltier_host(py::module_& m) {
         d["latency_histogram"] = h;
         return d;
       })
+      .def("diagnostics", [](PyClient& c) { return c.c()->diagnostics(); }, Release(),
+           "DIAGNOSTICS: the device's decode-error counters, repeats and receive overruns since boot, and its "
+           "safety envelope (PeltierDiagnostics).")
       .def("faults", [](PyClient& c) {
         py::list out;
         const std::vector<FaultInfo> faults = c.c()->faults();  // a copy, taken under the lock

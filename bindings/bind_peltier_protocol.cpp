@@ -115,7 +115,8 @@ void bind_peltier_protocol(py::module_& m) {
             return frames;
           },
           py::arg("data"), "Feed bytes; returns the frames completed, each (version, type, seq, payload).")
-      .def_property_readonly("errors", &pt::FrameDecoder::errors, "Fragments rejected so far.")
+      .def_property_readonly(
+          "errors", [](const pt::FrameDecoder& d) { return d.errors(); }, "Fragments rejected so far.")
       .def_property_readonly(
           "last_error", [](const pt::FrameDecoder& d) { return error_name(d.last_error()); },
           "Why the last fragment was rejected: none, overflow, cobs, too_short or crc.")

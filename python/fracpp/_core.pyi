@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DiscreteTf', 'ElementFilter', 'FirFilter', 'FirstSheetRoots', 'FoRoots', 'FodeResult', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'MultitermResult', 'NonlinearGains', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeltierClient', 'PeltierCrcError', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'SosFilter', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'TfMatrix', 'TimeResponse', 'Zpk', 'aic', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'encode_frame', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fopdt_from_points', 'fopdt_response', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'nlopt_version', 'order_indices', 'oustaloup', 'parameter_names', 'physical_violation', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simplified_decoupler', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
+__all__: list[str] = ['COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DiscreteTf', 'ElementFilter', 'FirFilter', 'FirstSheetRoots', 'FoRoots', 'FodeResult', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'MultitermResult', 'NonlinearGains', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeltierClient', 'PeltierCrcError', 'PeltierDiagnostics', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'SosFilter', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'TfMatrix', 'TimeResponse', 'Zpk', 'aic', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'encode_frame', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fopdt_from_points', 'fopdt_response', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'nlopt_version', 'order_indices', 'oustaloup', 'parameter_names', 'physical_violation', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simplified_decoupler', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
 class PeltierError(RuntimeError):
     """
     Base of the Peltier host errors (link, protocol, device).
@@ -1204,7 +1204,9 @@ class PeltierSample:
         ...
     @property
     def ambient_c(self) -> numpy.typing.NDArray[numpy.float64]:
-        ...
+        """
+        Die (ambient) temperatures in degC, array (4,); NaN for a sensor never read since boot.
+        """
     @property
     def ambient_raw(self) -> tuple:
         ...
@@ -1229,7 +1231,7 @@ class PeltierSample:
     @property
     def object_c(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Object temperatures in degC, array (4,).
+        Object temperatures in degC, array (4,); NaN for a sensor never read since boot (flag unread).
         """
     @property
     def object_raw(self) -> tuple:
@@ -1238,9 +1240,70 @@ class PeltierSample:
         """
     @property
     def sensor_flags(self) -> tuple:
-        ...
+        """
+        Per sensor: bit 0 ok, 1 read_error, 2 stale, 3 unread (never read since boot), 4 stuck (docs/protocol.md).
+        """
+    @property
+    def sensor_ok(self) -> tuple[bool, bool, bool, bool]:
+        """
+        Per sensor: the reading is current and trusted (flag ok); use only these in a baseline or a fit.
+        """
     @property
     def seq(self) -> int:
+        ...
+class PeltierDiagnostics:
+    """
+    The device's link counters since boot and its compile-time safety envelope (DIAGNOSTICS, docs/protocol.md); read-only.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def cobs_errors(self) -> int:
+        ...
+    @property
+    def crc_errors(self) -> int:
+        ...
+    @property
+    def decode_errors(self) -> int:
+        """
+        Fragments the device's decoder dropped, all kinds.
+        """
+    @property
+    def duplicates(self) -> int:
+        """
+        Repeated commands answered from the reply cache.
+        """
+    @property
+    def envelope_lease_max_ms(self) -> int:
+        ...
+    @property
+    def envelope_stale_max_ms(self) -> int:
+        ...
+    @property
+    def envelope_t_max_c(self) -> float:
+        """
+        The highest t_max_c a configuration may set, degC.
+        """
+    @property
+    def envelope_t_min_c(self) -> float:
+        """
+        The lowest t_min_c a configuration may set, degC.
+        """
+    @property
+    def frames_received(self) -> int:
+        """
+        Valid frames the device decoded (repeats included).
+        """
+    @property
+    def overflow_errors(self) -> int:
+        ...
+    @property
+    def rx_overruns(self) -> int:
+        """
+        Bytes lost because the device's receive buffer was full.
+        """
+    @property
+    def short_errors(self) -> int:
         ...
 class PeltierClient:
     """
@@ -1262,6 +1325,10 @@ class PeltierClient:
         """
     def close(self) -> None:
         ...
+    def diagnostics(self) -> PeltierDiagnostics:
+        """
+        DIAGNOSTICS: the device's decode-error counters, repeats and receive overruns since boot, and its safety envelope (PeltierDiagnostics).
+        """
     def disarm(self) -> None:
         ...
     def faults(self) -> list:

@@ -284,3 +284,114 @@ def test_bad_arguments():
         emu_cli.main(["--fault", "nope=1"])
     assert info.value.code == 2
     assert hasattr(_core, "PeltierEmulator")
+
+
+# Issue 11, in lockstep with the in-process emulator (the device clock advances only in wait()).
+import fracpp.lab as lab  # noqa: E402
+
+SENSOR_OK, READ_ERROR, STALE, UNREAD, STUCK = 1, 2, 4, 8, 16  # sensor flags (docs/protocol.md)
+SENSOR_ERROR, SENSOR_STUCK = 4, 16                           # fault bits
+
+
+def test_lockstep_step_test_baseline_is_the_plate_not_absolute_zero():
+    # The issue's call: sensors 1-3 read -273.15 degC with flags 0 before their first read, and
+    # that entered the baseline ("+147.10, +147.19, +147.36 degC", success=True).
+    with lab.connect("emulator", in_process=True, lockstep=True) as b:
+        first = b.sample()
+        ambient = b.true_model()["ambient_c"]
+        r = lab.step_test(b, input=0, amplitude=80, duration=5, pre=1, period=0.5)
+    assert first.sensor_flags == (SENSOR_OK,) * 4 and all(first.sensor_ok)
+    np.testing.assert_allclose(first.object_c, ambient, atol=0.5)
+    assert np.all(np.abs(r.outputs - ambient) < 5.0)
+    np.testing.assert_allclose(r.details["baseline_c"], ambient, atol=0.5)
+    # 80 counts for 5 s cannot move a sensor by more than the plant's element gains allow
+    # (eq. 5.13: |K| <= 0.019 per count, and the hot side 0.021 * 80^2 / 255).
+    assert np.all(np.abs(r.details["gain"] * 80) < 0.019 * 80 + 0.021 * 80**2 / 255 + 0.5)
+
+
+def test_a_sensor_never_read_is_flagged_and_has_no_temperature():
+    with lab.connect("emulator", in_process=True, lockstep=True, noise=False,
+                     faults={"dead_sensor": 2}) as b:
+        s = b.sample()
+        assert s.sensor_flags[2] == READ_ERROR | STALE | UNREAD
+        assert s.sensor_ok == (True, True, False, True)
+        assert s.object_raw[2] == 0 and np.isnan(s.object_c[2]) and np.isnan(s.ambient_c[2])
+        assert np.all(np.isfinite(s.object_c[[0, 1, 3]]))
+        assert "nan" in repr(s)
+        b.wait(0.1)  # three failed reads (16 ms apart) trip sensor_error; no under_temperature on 0
+        with pytest.raises(PeltierFaultError) as info:
+            b.arm()
+        assert info.value.fault_bits == SENSOR_ERROR
+
+
+def test_set_config_cannot_widen_the_safety_envelope():
+    with lab.connect("emulator", in_process=True, lockstep=True, noise=False) as b:
+        d = b.diagnostics()
+        assert d.envelope_t_max_c == pytest.approx(17658 * 0.02 - 273.15)
+        assert d.envelope_t_min_c == pytest.approx(13658 * 0.02 - 273.15)
+        assert (d.envelope_lease_max_ms, d.envelope_stale_max_ms) == (10000, 1000)
+        # The issue's configuration: interlocks off, a 65.5 s lease.
+        for bad in (dict(t_max_c=65535 * 0.02 - 273.15, t_min_c=-273.15, lease_max_ms=65535),
+                    dict(t_max_c=d.envelope_t_max_c + 0.02), dict(t_min_c=d.envelope_t_min_c - 0.02),
+                    dict(lease_max_ms=10001), dict(stale_ms=1001)):
+            with pytest.raises(PeltierStatusError) as info:
+                b.set_config(**bad)
+            assert info.value.status == 2  # bad_value
+        assert b.client.hello()["config"]["t_max_c"] == pytest.approx(17158 * 0.02 - 273.15)
+        applied = b.set_config(t_max_c=d.envelope_t_max_c, stale_ms=1000)  # tightening or equal: ok
+        assert applied["t_max_c"] == pytest.approx(d.envelope_t_max_c)
+
+
+def test_stuck_sensor_is_flagged_and_latches_a_fault_in_lockstep():
+    with lab.connect("emulator", in_process=True, lockstep=True, noise=False,
+                     faults={"stuck_sensor": 0}) as b:
+        b.arm()
+        t_step = b.set_and_read(200, 0, lease_ms=2000).device_time_ms
+        with pytest.raises(PeltierFaultError) as info:
+            for _ in range(40):  # 10 s of device time
+                b.wait(0.25)
+                b.set_out(200, 0, lease_ms=2000)
+        assert info.value.fault_bits == SENSOR_STUCK and "sensor_stuck" in str(info.value)
+        fault = b.faults()[0]
+        assert fault["fault_bits"] == SENSOR_STUCK and fault["sensor"] == 0
+        assert fault["device_time_ms"] - t_step == 5000  # the documented window
+        s = b.sample()
+        assert s.sensor_flags[0] == STUCK and s.sensor_flags[1] == SENSOR_OK
+        assert s.applied == (0, 0) and not s.armed
+        b.clear_fault()
+        assert b.sample().sensor_flags[0] == SENSOR_OK
+
+
+def test_a_live_sensor_through_the_same_step_is_not_stuck():
+    with lab.connect("emulator", in_process=True, lockstep=True, noise=False) as b:
+        b.arm()
+        for _ in range(60):  # 15 s of device time, steady drive after the step
+            b.set_out(200, 0, lease_ms=2000)
+            b.wait(0.25)
+        s = b.sample()
+        assert s.fault_bits == 0 and s.sensor_flags == (SENSOR_OK,) * 4 and s.applied == (200, 0)
+
+
+def test_diagnostics_count_what_the_line_did():
+    with lab.connect("emulator", in_process=True, lockstep=True, noise=False, retries=20,
+                     faults={"byte_corrupt": 0.02}) as b:
+        for _ in range(200):
+            b.sample()
+        d = b.diagnostics()
+        st = b.emulator.emulator.status()
+    assert st["bytes_corrupted"] > 0
+    assert d.decode_errors > 0
+    assert d.decode_errors == d.overflow_errors + d.cobs_errors + d.short_errors + d.crc_errors
+    assert d.rx_overruns == 0 and d.frames_received > 200
+    assert "decode_errors=" in repr(d)
+
+
+def test_emulator_help_explains_every_fault_with_its_unit(capsys):
+    with pytest.raises(SystemExit) as info:
+        emu_cli.main(["--help"])
+    assert info.value.code == 0
+    text = capsys.readouterr().out
+    for key in emu_cli.FAULT_KEYS:
+        assert f"{key}=VALUE" in text
+        assert any(u in emu_cli.FAULT_HELP[key] for u in ("probability", "fraction", "seconds",
+                                                          "milliseconds", "index"))

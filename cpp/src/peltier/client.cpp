@@ -80,7 +80,8 @@ std::string fault_names(uint16_t bits) {
   } names[] = {{fault_over_temperature, "over_temperature"},
                {fault_under_temperature, "under_temperature"},
                {fault_sensor_error, "sensor_error"},
-               {fault_sensor_stale, "sensor_stale"}};
+               {fault_sensor_stale, "sensor_stale"},
+               {fault_sensor_stuck, "sensor_stuck"}};
   std::string s;
   uint16_t rest = bits;
   for (const auto& n : names) {
@@ -431,6 +432,15 @@ Config Client::set_config(const Config& config) {
   }
   config_ = applied;
   return applied;
+}
+
+Diagnostics Client::diagnostics() {
+  const Frame f = request(MsgType::diagnostics, nullptr, 0, false);
+  Diagnostics d{};
+  if (!unpack_diagnostics(f.payload + 1, f.length - 1u, &d)) {
+    throw PeltierError("port " + port() + ": malformed DIAGNOSTICS reply (" + std::to_string(f.length) + " bytes)");
+  }
+  return d;
 }
 
 ClientStats Client::stats() const {

@@ -29,6 +29,9 @@ void FaultPlan::validate() const {
     throw std::invalid_argument("stuck_sensor must be in 0..3 (or -1: none), got " + std::to_string(stuck_sensor));
   }
   require_finite(stuck_at_s, "stuck_at_s");
+  if (dead_sensor < -1 || dead_sensor >= kSensors) {
+    throw std::invalid_argument("dead_sensor must be in 0..3 (or -1: none), got " + std::to_string(dead_sensor));
+  }
   require_finite(over_temperature_at_s, "over_temperature_at_s");
   require_positive(over_temperature_for_s, "over_temperature_for_s");
 }
@@ -77,6 +80,7 @@ struct Emulator::Impl {
     if (index >= kSensors) return false;
     const double t = static_cast<double>(virtual_ms) * 1e-3;
     const FaultPlan& f = options.faults;
+    if (f.dead_sensor == index) return false;
     if (f.stuck_sensor == index && t >= f.stuck_at_s) {
       if (!stuck_valid) {
         if (!sensors.read(index, &stuck_object, &stuck_ambient)) return false;

@@ -375,6 +375,11 @@ class Board:
     def faults(self):
         return list(self.client.faults())
 
+    def diagnostics(self):
+        """The device's decode-error counters, repeats, receive overruns and safety envelope
+        (``PeltierDiagnostics``; docs/protocol.md, DIAGNOSTICS)."""
+        return self.client.diagnostics()
+
     # --- timing and recording -------------------------------------------------------------
     def wait(self, seconds):
         """Sleep ``seconds`` of device time (``seconds / speed`` wall seconds)."""

@@ -96,6 +96,9 @@ class Client {
   bool next_stream_sample(double timeout, SampleFrame* out);
   /// Sends a whole configuration; returns it as applied by the device.
   Config set_config(const Config& config);
+  /// DIAGNOSTICS: the device's decode-error counters, repeats and receive overruns since boot,
+  /// and its compile-time safety envelope.
+  Diagnostics diagnostics();
 
   /// Last HELLO answer / configuration known to be in force.
   const HelloInfo& last_hello() const { return hello_; }

@@ -35,6 +35,7 @@ struct FaultPlan {
   double reset_at_s = -1.0;     // the device restarts (BOOT frame, safe state, clock from 0)
   int stuck_sensor = -1;        // this sensor's reading freezes ...
   double stuck_at_s = 0.0;      // ... from this time on
+  int dead_sensor = -1;         // every read of this sensor fails, from boot (a disconnected sensor)
   double over_temperature_at_s = -1.0;   // sensor 0 reads 10 K above T_max ...
   double over_temperature_for_s = 2.0;   // ... for this long
   void validate() const;

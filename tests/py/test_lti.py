@@ -260,3 +260,33 @@ def test_hostile_strings_raise_value_error():
         fracpp.tf("1/(s^1e308 + 1)")
     g = fracpp.tf("(" * 100 + "s" + ")" * 100)
     assert g(0.5j) == pytest.approx(0.5j)
+
+
+# Found by test_properties_lti.py::test_tf_string_constructor_refuses_or_returns_a_usable_fotf:
+# a non-ASCII character reached Python as UnicodeDecodeError (the message quoted one byte of its
+# UTF-8 sequence), a NUL cut the message short.
+@pytest.mark.parametrize("text,match", [
+    ("s²", r"unexpected '²' at position 1\n  s²\n   \^"),
+    ("\x80", r"unexpected '\x80' at position 0"),
+    ("1/(s\u00a0+1)", r"expected '\)' but found '\u00a0' at position 4"),
+    ("s\x00+1", r"unexpected '\\x00' at position 1\n  s\?\+1\n   \^"),
+])
+def test_parser_errors_name_unicode_and_control_characters(text, match):
+    with pytest.raises(ValueError, match=match) as info:
+        fracpp.tf(text)
+    assert type(info.value) is ValueError
+
+
+# Found by test_properties_lti.py::test_tf_array_constructor_refuses_or_returns_a_usable_fotf:
+# s^3 / (s^3 + 1) with its coefficients at 1e300 gave |G(jw)| = NaN for w >= 1e3 (inf / inf).
+def test_evaluation_and_frequency_response_survive_overflowing_terms():
+    g = fracpp.tf([1e300, 0, 0, 0], [1e300, 0, 0, 1e300])
+    w = np.array([1e3, 1e5, 1e50])
+    s = np.array([1e3 + 1e3j, -1e4 + 5j, 1e60j])
+    with np.errstate(over="ignore"):
+        ref = lambda x: 1 / (1 + x**-3.0)   # noqa: E731  (s^3 / (s^3 + 1) without overflow)
+        mag, phase, _ = fracpp.frequency_response(g, w)
+        np.testing.assert_allclose(mag, np.abs(ref(1j * w)), rtol=1e-12)
+        np.testing.assert_allclose(np.exp(1j * phase), ref(1j * w) / np.abs(ref(1j * w)), atol=1e-12)
+        np.testing.assert_allclose(g(s), ref(s), rtol=1e-12)
+        np.testing.assert_allclose(g(1j * w), ref(1j * w), rtol=1e-12)

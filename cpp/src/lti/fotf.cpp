@@ -136,6 +136,41 @@ cd poly_eval_jw(const FoPolynomial& p, double w) {
   return sum;
 }
 
+bool overflows(cd v) { return !std::isfinite(v.real()) || !std::isfinite(v.imag()) || v == cd(0.0, 0.0); }
+
+// p(s) e^{-log_scale} with each term scaled by the largest term modulus, exp(log|c_i| + e_i log|s|
+// - log_scale), for s != 0 where the plain sum overflows or underflows double although the
+// quantity wanted (a ratio N/D, an argument) is representable: coefficients near 1e300, high
+// powers at large |s|.
+cd scaled_poly(const FoPolynomial& p, cd s, double& log_scale) {
+  const double ls = std::log(std::abs(s));
+  const cd unit = s / std::abs(s);
+  log_scale = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < p.coefficients.size(); ++i)
+    if (p.coefficients(i) != 0.0) log_scale = std::max(log_scale, std::log(std::abs(p.coefficients(i))) + p.exponents(i) * ls);
+  cd sum = 0.0;
+  for (Eigen::Index i = 0; i < p.coefficients.size(); ++i) {
+    const double c = p.coefficients(i);
+    if (c != 0.0) sum += std::copysign(std::exp(std::log(std::abs(c)) + p.exponents(i) * ls - log_scale), c) * spow(unit, p.exponents(i));
+  }
+  return sum;
+}
+
+// N(s) / D(s) from the values n, d, or from the scaled sums when either over- or underflowed.
+cd ratio(const FoPolynomial& num, const FoPolynomial& den, cd s, cd n, cd d) {
+  if (!(overflows(n) || overflows(d)) || s == cd(0.0, 0.0)) return n / d;
+  double ln = 0.0, ld = 0.0;
+  const cd a = scaled_poly(num, s, ln), b = scaled_poly(den, s, ld);
+  return a / b * std::exp(ln - ld);
+}
+
+// arg p(jw) from its value v, or from the scaled sum when v over- or underflowed.
+double arg_jw(const FoPolynomial& p, double w, cd v) {
+  if (!overflows(v)) return std::arg(v);
+  double ignored = 0.0;
+  return std::arg(scaled_poly(p, cd(0.0, w), ignored));
+}
+
 std::string fmt(double v) {
   std::ostringstream os;
   os.precision(12);
@@ -174,14 +209,36 @@ class Parser {
     if (pos_ >= text_.size()) fail(pos_, "empty expression");
     Fotf result = expr();
     skip();
-    if (pos_ < text_.size()) fail(pos_, std::string("unexpected '") + text_[pos_] + "'");
+    if (pos_ < text_.size()) fail(pos_, "unexpected " + quoted(pos_));
     return result;
   }
 
  private:
+  // Positions and the caret count characters (UTF-8 code points), and the echo replaces control
+  // bytes, so that the message is valid UTF-8 without NUL whatever the input (a lone byte of a
+  // multi-byte character made Python's decoding of the message fail, a NUL truncated it).
   [[noreturn]] void fail(std::size_t at, const std::string& what) const {
-    throw std::invalid_argument("cannot parse transfer function: " + what + " at position " + std::to_string(at) +
-                                "\n  " + text_ + "\n  " + std::string(at, ' ') + "^");
+    std::string echo;
+    std::size_t column = 0;
+    for (std::size_t i = 0; i < text_.size(); ++i) {
+      const auto b = static_cast<unsigned char>(text_[i]);
+      echo += b < 0x20 || b == 0x7f ? '?' : text_[i];
+      if (i < at && (b & 0xC0) != 0x80) ++column;
+    }
+    throw std::invalid_argument("cannot parse transfer function: " + what + " at position " + std::to_string(column) +
+                                "\n  " + echo + "\n  " + std::string(column, ' ') + "^");
+  }
+  // The character at `at` for a message: a whole UTF-8 sequence, or \xNN for a control byte.
+  std::string quoted(std::size_t at) const {
+    const auto b = static_cast<unsigned char>(text_[at]);
+    if (b < 0x20 || b == 0x7f) {
+      const char* hex = "0123456789abcdef";
+      return std::string("'\\x") + hex[b >> 4] + hex[b & 15] + "'";
+    }
+    std::size_t end = at + 1;
+    if (b >= 0xC0)
+      while (end < text_.size() && (static_cast<unsigned char>(text_[end]) & 0xC0) == 0x80) ++end;
+    return "'" + text_.substr(at, end - at) + "'";
   }
   void skip() {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
@@ -306,7 +363,7 @@ class Parser {
       Fotf inner = expr();
       if (!peek(')')) {
         if (pos_ >= text_.size()) fail(pos_, "missing ')'");
-        fail(pos_, std::string("expected ')' but found '") + text_[pos_] + "'");
+        fail(pos_, "expected ')' but found " + quoted(pos_));
       }
       ++pos_;
       return inner;
@@ -320,7 +377,7 @@ class Parser {
       skip();
       const std::size_t arg_at = pos_;
       Fotf arg = expr();
-      if (!peek(')')) fail(pos_, pos_ < text_.size() ? std::string("expected ')' but found '") + text_[pos_] + "'"
+      if (!peek(')')) fail(pos_, pos_ < text_.size() ? "expected ')' but found " + quoted(pos_)
                                                       : std::string("missing ')'"));
       ++pos_;
       return exp_of(arg, at, arg_at);
@@ -329,7 +386,7 @@ class Parser {
       ++pos_;
       return Fotf::s();
     }
-    fail(pos_, std::string("unexpected '") + c + "'");
+    fail(pos_, "unexpected " + quoted(pos_));
   }
 
   Fotf exp_of(const Fotf& arg, std::size_t at, std::size_t arg_at) {
@@ -486,9 +543,9 @@ std::complex<double> Fotf::denominator(std::complex<double> s) const { return po
 std::complex<double> Fotf::evaluate(std::complex<double> s) const {
   cd g;
   if (s.real() == 0.0 && s.imag() > 0.0) {
-    g = poly_eval_jw(num_, s.imag()) / poly_eval_jw(den_, s.imag());
+    g = ratio(num_, den_, s, poly_eval_jw(num_, s.imag()), poly_eval_jw(den_, s.imag()));
   } else {
-    g = poly_eval(num_, s) / poly_eval(den_, s);
+    g = ratio(num_, den_, s, poly_eval(num_, s), poly_eval(den_, s));
   }
   if (delay_ != 0.0) g *= std::exp(-delay_ * s);
   return g;
@@ -603,7 +660,7 @@ namespace {
 double continue_phase(const FoPolynomial& p, double w0, double phi0, double w1, int depth = 0, cd* value = nullptr) {
   const cd v1 = poly_eval_jw(p, w1);
   if (value != nullptr) *value = v1;
-  double phi1 = std::arg(v1);
+  double phi1 = arg_jw(p, w1, v1);
   phi1 += 2 * kPi * std::round((phi0 - phi1) / (2 * kPi));
   if (std::abs(phi1 - phi0) <= kPi / 8 || depth > 40) return phi1;
   const double wm = std::sqrt(w0 * w1);
@@ -652,7 +709,7 @@ Eigen::VectorXd phase_and_values(const FoPolynomial& p, const Eigen::Ref<const E
   }
   // Start where the lowest term dominates by 100x: there |arg p - anchor| < 0.01, so the branch is known.
   double w = std::min(low_dominance(p, 100.0), 1.0);
-  double phi = std::arg(poly_eval_jw(p, w));
+  double phi = arg_jw(p, w, poly_eval_jw(p, w));
   phi += 2 * kPi * std::round((anchor_phase - phi) / (2 * kPi));
   for (Eigen::Index k : order) {
     const double wk = omega(k);
@@ -664,7 +721,7 @@ Eigen::VectorXd phase_and_values(const FoPolynomial& p, const Eigen::Ref<const E
       double phi_down = anchor_phase;
       const cd v = poly_eval_jw(p, wk);
       if (values != nullptr) (*values)(k) = v;
-      double ph = std::arg(v);
+      double ph = arg_jw(p, wk, v);
       ph += 2 * kPi * std::round((phi_down - ph) / (2 * kPi));
       out(k) = ph;
       continue;
@@ -706,7 +763,7 @@ FoFrequencyResponse frequency_response(const Fotf& G, const Eigen::Ref<const Eig
   const Eigen::VectorXd pn = phase_and_values(num, omega, &vn), pd = phase_and_values(den, omega, &vd);
   r.phase = pn - pd - G.delay() * omega;
   for (Eigen::Index i = 0; i < omega.size(); ++i) {
-    r.magnitude(i) = omega(i) == 0.0 ? std::abs(G.dc_gain()) : std::abs(vn(i) / vd(i));
+    r.magnitude(i) = omega(i) == 0.0 ? std::abs(G.dc_gain()) : std::abs(ratio(num, den, cd(0.0, omega(i)), vn(i), vd(i)));
   }
   return r;
 }

@@ -345,3 +345,11 @@ def test_rga_plot_renders_the_wood_berry_rga(tmp_path):
     ax.figure.savefig(path)
     plt.close(ax.figure)
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# Found by test_properties_mimo.py::test_rga_of_a_numeric_matrix_is_g_times_inverse_transpose:
+# the RGA of [[nan]] was [[nan]] (no error), and a NaN elsewhere was called "singular".
+@pytest.mark.parametrize("K", [[[np.nan]], [[1.0, 2.0], [np.inf, 4.0]], [[1, 2, 3], [4, 5, 6], [7, 8, np.nan]]])
+def test_rga_of_a_non_finite_gain_matrix_is_a_value_error(K):
+    with pytest.raises(ValueError, match="finite"):
+        fracpp.rga(K)

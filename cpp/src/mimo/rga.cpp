@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 #include "format.hpp"
 
@@ -15,6 +16,13 @@ template <class Matrix>
 Matrix rga_of(const Matrix& G) {
   using Scalar = typename Matrix::Scalar;
   const bool square = G.rows() == G.cols();
+  // A NaN or inf entry would pass the condition checks below as "singular" or not at all (a
+  // 1 x 1 NaN gave a NaN RGA): name it instead.
+  for (Eigen::Index i = 0; i < G.rows(); ++i)
+    for (Eigen::Index j = 0; j < G.cols(); ++j)
+      if (!std::isfinite(std::abs(G(i, j))))
+        throw std::invalid_argument("gain matrix must be finite, element (" + std::to_string(i) + ", " +
+                                    std::to_string(j) + ") is " + detail::py_g(std::abs(G(i, j)), 3));
   if (G.rows() == 2 && G.cols() == 2) {
     // TITO closed form: RGA = [[l, 1 - l], [1 - l, l]] with l = G11 G22 / det G; the 2-norm
     // condition number from sigma_max^2 + sigma_min^2 = ||G||_F^2 and sigma_max sigma_min = |det G|.

@@ -199,3 +199,11 @@ def test_long_signal_is_finite_and_accurate():
     r = fracpp.frac_integral(np.sqrt(t), 0.75, dt)
     assert np.all(np.isfinite(r))
     np.testing.assert_allclose(r[1:], gamma(1.5) / gamma(2.25) * t[1:] ** 1.25, rtol=1e-9)
+
+
+# Found by test_properties_numerics.py::test_grunwald_letnikov_weights_are_the_binomial_series:
+# below order -170 1/Gamma(2 - order) underflowed and the weights came out 0, at -1000 NaN.
+@pytest.mark.parametrize("order", [-170.0, -1000.0, -1e300])
+def test_product_integration_weights_refuse_orders_below_minus_100(order):
+    with pytest.raises(ValueError, match=r"order must be in \[-100, 2\)"):
+        fracpp.product_integration_weights(order, 4)

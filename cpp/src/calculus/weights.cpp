@@ -135,8 +135,10 @@ Eigen::VectorXd lubich_weights(double order, Index n, int bdf_order) {
 Eigen::VectorXd product_integration_weights(double order, Index n) {
   require_finite(order, "order");
   require_count(n, "n");
-  if (!(order < 2.0)) {
-    throw std::domain_error("order must be < 2 for product integration, got " +
+  // Below -100 (an integral of order 100) 1 / Gamma(2 - order) underflows and the weights came
+  // out 0 or NaN instead of their (large) values.
+  if (!(order < 2.0) || order < -100.0) {
+    throw std::domain_error("order must be in [-100, 2) for product integration, got " +
                             detail::format_double(order));
   }
   const long double beta = 1.0L - order;

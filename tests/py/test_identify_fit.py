@@ -219,3 +219,13 @@ def test_bad_arguments(peltier):
         identify.model_step_response("fopdt", dict(K=1, T=1), t)
     with pytest.raises(ValueError, match="order_grid"):
         identify.fit_fopdt(t, y, alpha_grid=np.ones((3, 2)))
+
+
+# Found by test_properties_mimo.py::test_fit_model_refuses_or_returns_finite_parameters: times
+# near 1e308 overflowed in the grid check and raised RuntimeWarning (an error under the suite's
+# filterwarnings) instead of the ValueError for a non-uniform grid.
+def test_fit_refuses_times_whose_steps_overflow():
+    t = np.zeros(30)
+    t[27], t[29] = 1.7976931345174884e308, 1e300
+    with pytest.raises(ValueError, match="increasing and uniformly spaced"):
+        identify.fit_fopdt(t, np.zeros(30))

@@ -92,8 +92,10 @@ def _grid(t):
     t = vector(t, "t", scalar=False)
     if t.size < 2:
         raise ValueError("t must have at least 2 samples")
-    dt = (t[-1] - t[0]) / (t.size - 1)
-    if not np.isfinite(dt) or dt <= 0 or np.max(np.abs(np.diff(t) - dt)) > 1e-6 * dt:
+    with np.errstate(over="ignore", invalid="ignore"):   # times near 1e308: an inf step is refused below
+        dt = (t[-1] - t[0]) / (t.size - 1)
+        spread = np.max(np.abs(np.diff(t) - dt))
+    if not np.isfinite(dt) or dt <= 0 or not spread <= 1e-6 * dt:
         raise ValueError("t must be increasing and uniformly spaced")
     return t, dt
 

@@ -124,6 +124,15 @@ TEST(MittagLeffler, PrabhakarClosedForms) {
   EXPECT_DOUBLE_EQ(mittag_leffler(-3.0, 0.6, 1.4, 1.0), mittag_leffler(-3.0, 0.6, 1.4));
 }
 
+TEST(MittagLeffler, PrabhakarAlphaAboveOneClosedForm) {
+  // d/dz E_{2,1} = E^2_{2,3} and E_{2,1}(z) = cosh(sqrt z): E^2_{2,3}(z) = sinh(sqrt z) / (2 sqrt z).
+  // Refused before (alpha must be in (0, 1] when gamma != 1).
+  for (cplx z : {cplx(-30.0), cplx(-9.0), cplx(-2.5), cplx(3.0), cplx(10.0), cplx(-4.0, 3.0), cplx(2.0, -6.0)}) {
+    const cplx r = std::sqrt(z), ref = std::sinh(r) / (2.0 * r);
+    EXPECT_LE(std::abs(mittag_leffler(z, 2.0, 3.0, 2.0) - ref), 2e-14 * std::abs(ref)) << z;
+  }
+}
+
 TEST(MittagLeffler, DerivativeClosedForms) {
   for (double z : {-20.0, -1.5, 0.0, 0.3, 2.0, 10.0}) {
     EXPECT_LE(rel(mittag_leffler_derivative(z, 1.0), std::exp(z)), 4e-16 * std::max(1.0, std::abs(z)) + 1e-15)
@@ -221,8 +230,7 @@ TEST(MittagLeffler, InvalidArgumentsNameTheParameter) {
   EXPECT_THROW(mittag_leffler(1.0, 0.5, std::numeric_limits<double>::infinity()),
                std::invalid_argument);
   EXPECT_EQ(message_of([] { mittag_leffler(1.0, 0.5, 1.0, 0.0); }), "gamma must be > 0, got 0");
-  EXPECT_EQ(message_of([] { mittag_leffler(1.0, 1.5, 1.0, 2.0); }),
-            "alpha must be in (0, 1] when gamma != 1, got 1.5");
+  EXPECT_EQ(message_of([] { mittag_leffler(1.0, 2.5, 1.0, 2.0); }), "alpha must be in (0, 2], got 2.5");
   EXPECT_THROW(mittag_leffler(std::nan(""), 0.5), std::invalid_argument);
   EXPECT_THROW(mittag_leffler(cplx(1.0, std::numeric_limits<double>::infinity()), 0.5),
                std::invalid_argument);

@@ -118,6 +118,26 @@ def test_prabhakar_matches_mpmath(a, g):
             assert abs(complex(v) - r) <= tol * scale, (z, a, b, g)
 
 
+@pytest.mark.parametrize("z, a, b, g", [(3.0, 1.5, 2.0, 0.7), (-10.0, 1.2, 1.0, 3.0)])
+def test_prabhakar_alpha_above_one_at_the_issue_points(z, a, b, g):
+    # Both were refused ("alpha must be in (0, 1] when gamma != 1").
+    assert rel(fracpp.mittag_leffler(z, a, b, g), ref_series(z, a, b, g)) <= 1e-13
+
+
+@pytest.mark.parametrize("a", [1.2, 1.5, 1.8, 2.0])
+@pytest.mark.parametrize("g", [0.4, 1.7, 3.0])
+def test_prabhakar_alpha_above_one_matches_mpmath(a, g):
+    # alpha > 1: s^alpha - z crosses the negative axis on the contour; the transform's branch
+    # has to be followed along it (a principal power would be off by a factor e^(2 pi i g)).
+    for b in (0.5, 1.5, 3.0):
+        for z in (-30.0, -5.0, -1.5, 0.5, 1.2, 4.0, -4 + 1j, -20 + 3j, 1 + 2.5j):
+            v = fracpp.mittag_leffler(z, a, b, g)
+            r = ref_series(z, a, b, g)
+            tol = 5e-14 * max(1.0, g * abs(z) ** (1 / a) / a) if complex(z).real > 0 else 1e-13
+            scale = max(abs(r), abs(z) ** -g * abs(float(mp.rgamma(b - a * g))))
+            assert abs(complex(v) - r) <= tol * scale, (z, a, b, g, v, r)
+
+
 def test_prabhakar_refuses_where_it_cannot_be_accurate():
     # gamma != 1, |arg z| < alpha pi with |z|^(1/alpha) large: the branch point s_0 would
     # need a contour with catastrophic cancellation; an error beats a wrong number.

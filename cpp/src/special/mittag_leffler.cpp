@@ -82,12 +82,7 @@ void check_parameters(double alpha, double beta, double gamma) {
   require_finite(alpha, "alpha");
   require_finite(beta, "beta");
   require_positive(gamma, "gamma");
-  if (gamma == 1.0) {
-    require_in_range(alpha, 0.0, 2.0, "alpha", false, true);
-  } else if (!(alpha > 0.0 && alpha <= 1.0)) {
-    throw std::domain_error("alpha must be in (0, 1] when gamma != 1, got " +
-                            detail::format_double(alpha));
-  }
+  require_in_range(alpha, 0.0, 2.0, "alpha", false, true);
 }
 
 void check_z(cplx z) {
@@ -329,7 +324,10 @@ T MittagLeffler::contour(T z, NodeCache* cache) const {
     // Round-off: the terms of the sum peak at about exp(mu) |F(mu)| mu / pi, against |E|; each
     // unit of amp costs a factor e in accuracy, so beyond kAmpMax it outweighs the nodes saved.
     const double amp = mu + log_f + logmu - std::log(kPi) - log_e;
-    if (amp > kAmpMax + 3.0) {  // hopeless candidate: rank by amplification only
+    // gamma != 1 has one region (every branch point inside), so its least amplified candidate
+    // may be "hopeless" and still be used: it gets the full step-size analysis below.
+    const bool hopeless = amp > kAmpMax + 3.0;
+    if (hopeless && gamma_one_) {  // rank by amplification only
       cp.cost = 1e6 * (1.0 + amp);
       cp.amp = amp;
       cp.h = 2.0 * kPi / L;
@@ -374,7 +372,7 @@ T MittagLeffler::contour(T z, NodeCache* cache) const {
     if (!(n < 20000)) return cp;
     cp.h = h;
     cp.n = static_cast<int>(n);
-    cp.cost = n + (amp > kAmpMax ? 1000.0 * (amp - kAmpMax) : 0.0);
+    cp.cost = hopeless ? 1e6 * (1.0 + amp) : n + (amp > kAmpMax ? 1000.0 * (amp - kAmpMax) : 0.0);
     cp.amp = amp;
     cp.nh = nh;
     return cp;
@@ -426,19 +424,21 @@ T MittagLeffler::contour(T z, NodeCache* cache) const {
       if (cp.cost < best.cost) best = cp;
     }
   }
-  if (!(best.cost < std::numeric_limits<double>::infinity())) {
+  const bool found = best.cost < std::numeric_limits<double>::infinity();
+  if (!found && gamma_one_) {
     throw std::runtime_error("mittag_leffler: no admissible contour (internal error)");
   }
   // gamma != 1: the branch point s_0 cannot be passed with a residue, so the contour runs right
   // of it; when s_0 lies far up the parabola family (|arg z| < alpha pi, |z|^(1/alpha) large,
   // Re s_0 < 0) the sum cancels catastrophically. Refuse rather than return noise.
-  if (!gamma_one_ && best.amp > 14.0) {
+  if (!gamma_one_ && (!found || best.amp > 14.0)) {
     throw std::domain_error(
         "mittag_leffler: E^gamma with gamma != 1 cannot be evaluated accurately at z = (" +
         detail::format_double(zc.real()) + ", " + detail::format_double(zc.imag()) +
-        ") for alpha = " + detail::format_double(a) + " (estimated relative error " +
-        detail::format_double(1e-16 * std::exp(best.amp)) +
-        "); supported: |arg z| >= alpha pi, or moderate |z|^(1/alpha)");
+        ") for alpha = " + detail::format_double(a) +
+        (found ? " (estimated relative error " + detail::format_double(1e-16 * std::exp(best.amp)) + ")"
+               : " (a branch point too close to every admissible contour)") +
+        "; supported: |arg z| >= alpha pi, or moderate |z|^(1/alpha)");
   }
 
   const double mu = best.mu;
@@ -454,7 +454,22 @@ T MittagLeffler::contour(T z, NodeCache* cache) const {
   // One node: e^s s^p (s^a - z)^-g (1 + i u), with s = mu (1 + i u)^2 and
   // log s = log mu + log(1 + u^2) + 2 i atan(u); written out to avoid the generic complex
   // exp/division (C99 Annex G scaling) that dominate the cost otherwise.
-  auto node = [&](double u) {
+  // (s^a - z)^-g for gamma != 1 with the branch of the Laplace transform, the continuation
+  // from large positive s. For alpha <= 1 it is the principal one along the whole contour. For
+  // alpha > 1, s^a covers more than the principal w plane and s^a - z crosses the negative axis
+  // on the contour (a jump of the principal power), so arg(s^a - z) is continued node by node
+  // from u = 0 (s = mu > 0, where it is principal) in each direction: *arg_prev holds the
+  // previous node's argument on the same side.
+  const bool track = !gamma_one_ && a > 1.0;
+  auto branch_power = [&](cplx d, double* arg_prev) {
+    double ph = std::arg(d);
+    if (track) {
+      ph += 2.0 * kPi * std::nearbyint((*arg_prev - ph) / (2.0 * kPi));
+      *arg_prev = ph;
+    }
+    return std::exp(-g * cplx(std::log(std::abs(d)), ph));
+  };
+  auto node = [&](double u, double* arg_prev) {
     const double lre = logmu + std::log1p(u * u), lim = 2.0 * std::atan(u);
     const double wm = std::exp(a * lre);
     const cplx w(wm * std::cos(a * lim), wm * std::sin(a * lim));
@@ -466,10 +481,11 @@ T MittagLeffler::contour(T z, NodeCache* cache) const {
     if (gamma_one_) {
       f = e * std::conj(d) / std::norm(d);
     } else {
-      f = e * std::exp(-g * std::log(d));
+      f = e * branch_power(d, arg_prev);
     }
     return f * cplx(1.0, u);
   };
+  const double arg0 = std::arg(std::exp(a * logmu) - zc);
   cplx sum;
   if (cache && best.q != ContourParams::kNoGrid) {
     const int j = static_cast<int>(std::ceil(-8.0 * std::log2(h)));
@@ -495,27 +511,30 @@ T MittagLeffler::contour(T z, NodeCache* cache) const {
     }
     const cplx* w = entry->w.data();
     const cplx* e = entry->e.data();
-    auto term = [&](cplx wk, cplx ek) {
+    auto term = [&](cplx wk, cplx ek, double* arg_prev) {
       const cplx d = wk - zc;
-      return gamma_one_ ? ek * std::conj(d) / std::norm(d) : ek * std::exp(-g * std::log(d));
+      return gamma_one_ ? ek * std::conj(d) / std::norm(d) : ek * branch_power(d, arg_prev);
     };
+    double up = arg0, down = arg0;
     if (is_real) {
-      double acc = 0.5 * term(w[0], e[0]).real();
-      for (int k = 1; k <= n; ++k) acc += term(w[k], e[k]).real();
+      double acc = 0.5 * term(w[0], e[0], &up).real();
+      for (int k = 1; k <= n; ++k) acc += term(w[k], e[k], &up).real();
       sum = 2.0 * acc;
     } else {
-      sum = term(w[0], e[0]);
-      for (int k = 1; k <= n; ++k) sum += term(w[k], e[k]) + term(std::conj(w[k]), std::conj(e[k]));
+      sum = term(w[0], e[0], &up);
+      for (int k = 1; k <= n; ++k)
+        sum += term(w[k], e[k], &up) + term(std::conj(w[k]), std::conj(e[k]), &down);
     }
     return from_complex<T>(sum + res);
   }
+  double up = arg0, down = arg0;
   if (is_real) {
-    double acc = 0.5 * node(0.0).real();
-    for (int k = 1; k <= n; ++k) acc += node(k * h).real();
+    double acc = 0.5 * node(0.0, &up).real();
+    for (int k = 1; k <= n; ++k) acc += node(k * h, &up).real();
     sum = 2.0 * acc;
   } else {
-    sum = node(0.0);
-    for (int k = 1; k <= n; ++k) sum += node(k * h) + node(-k * h);
+    sum = node(0.0, &up);
+    for (int k = 1; k <= n; ++k) sum += node(k * h, &up) + node(-k * h, &down);
   }
   return from_complex<T>(sum * (h * mu / kPi) + res);
 }

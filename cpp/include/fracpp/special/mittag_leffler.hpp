@@ -21,7 +21,7 @@ namespace fracpp {
 
 /// Evaluator of E^gamma_{alpha,beta}(z) for fixed (alpha, beta, gamma), so that what does not
 /// depend on z (series and asymptotic coefficients) is computed once. Validates its parameters:
-/// alpha in (0, 2] for gamma = 1, alpha in (0, 1] for gamma != 1, beta finite, gamma > 0.
+/// alpha in (0, 2], beta finite, gamma > 0.
 /// Accuracy (measured against mpmath, bench/bench_special.py): about 3e-14 relative or better
 /// for gamma = 1 over alpha 0.1..2, beta 0.1..5, real z in [-1e4, 50], complex |z| <= 100.
 /// gamma != 1: the points s_j are branch points, so the contour passes right of them; where
@@ -79,7 +79,7 @@ class MittagLeffler {
   std::vector<double> asym_log_;  // log of an envelope of |asym_[k]|: lgamma(alpha k + 1 - beta) - log pi
 };
 
-/// E^gamma_{alpha,beta}(z), complex z. alpha in (0, 2] (gamma = 1) or (0, 1] (gamma != 1),
+/// E^gamma_{alpha,beta}(z), complex z. alpha in (0, 2],
 /// beta real, gamma > 0. Throws std::invalid_argument / std::domain_error on bad arguments.
 std::complex<double> mittag_leffler(std::complex<double> z, double alpha, double beta = 1.0,
                                     double gamma = 1.0);

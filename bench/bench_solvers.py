@@ -83,6 +83,32 @@ PROBLEMS = [
 ]
 
 
+def forward_difference_jacobian(fun):
+    """df/dy by forward differences: pycaputo 0.10.3's implicit methods need a Jacobian (without
+    one they pass method=None to scipy.optimize.root, which fails with AttributeError)."""
+    def jac(t, y):
+        y = np.atleast_1d(np.asarray(y, dtype=float))
+        f0 = np.atleast_1d(np.asarray(fun(t, y), dtype=float))
+        out = np.empty((f0.size, y.size))
+        for j in range(y.size):
+            d = 1.5e-8 * max(1.0, abs(y[j]))
+            yp = y.copy()
+            yp[j] += d
+            out[:, j] = (np.atleast_1d(np.asarray(fun(t, yp), dtype=float)) - f0) / d
+        return out
+    return jac
+
+
+def pycaputo_left_out(kind, y0):
+    """Why a pycaputo run is not made, or None. pycaputo 0.10.3's shape check of the initial
+    conditions (stepping.py: ``shape = self.y0[0]``, the values instead of their shape) rejects
+    the (y(0), y'(0)) of an order above 1 in its implicit Trapezoidal method, unless y(0) happens
+    to equal the number of states."""
+    if kind == "Trapezoidal" and np.asarray(y0, dtype=float).ndim == 2:
+        return "peer bug: y0 check"
+    return None
+
+
 def pycaputo_solve(kind, fun, jac, y0, alpha, T, dt):
     y0 = np.atleast_1d(np.asarray(y0, dtype=float))
     alphas = np.atleast_1d(alpha) * np.ones(y0.shape[0] if y0.ndim == 2 else y0.size)
@@ -93,7 +119,7 @@ def pycaputo_solve(kind, fun, jac, y0, alpha, T, dt):
     if kind == "PECE":
         m = pc_caputo.PECE(ds=ds, control=ctrl, source=src, y0=y0s, corrector_iterations=1)
     else:
-        sj = None if jac is None else (lambda t, y: np.atleast_2d(jac(t, y)))
+        sj = forward_difference_jacobian(fun) if jac is None else (lambda t, y: np.atleast_2d(jac(t, y)))
         m = pc_caputo.Trapezoidal(ds=ds, control=ctrl, source=src, source_jac=sj, y0=y0s)
     last = None
     for ev in pc_evolve(m):
@@ -128,6 +154,10 @@ def section_errors():
                 if kind == "Trapezoidal" and dt < 1 / 128:
                     cells.append("(slow, skipped)")
                     continue
+                why = pycaputo_left_out(kind, y0)
+                if why is not None:
+                    cells.append(f"({why})")
+                    continue
                 t0 = time.perf_counter()
                 try:
                     tl, yl = pycaputo_solve(kind, fun, jac, y0, alpha, T, dt)
@@ -141,7 +171,11 @@ def section_errors():
                 prev = err
             print(f"  {'pycaputo ' + kind:<26}" + "".join(f"{c:>24}" for c in cells))
     print("  (pycaputo's errors are at its last reported step t_N, compared with the exact "
-          "solution there)")
+          "solution there; its Trapezoidal gets a forward-difference Jacobian where the problem "
+          "has none, and is left out on D^1.8 y = 1 - y, whose y0 = (0, 0) pycaputo 0.10.3's "
+          "initial-condition check rejects: it compares the shape with the values; on Xue-Bai, whose "
+          "p^(1/6) has no derivative at t = 0, its implicit solve fails its own residual check, "
+          "AssertionError)")
 
 
 A295 = np.array([[0.0, 1.0], [-0.1, -0.2]])

@@ -57,7 +57,7 @@ def mittag_leffler(z, alpha, beta=1.0, gamma=1.0):
     z : array_like, real or complex
         Argument(s); must be finite.
     alpha : array_like
-        In (0, 2] for ``gamma == 1``, in (0, 1] otherwise.
+        In (0, 2].
     beta : array_like, optional
         Any finite real value (e.g. ``beta = 0`` gives :math:`E_{1,0}(z) = z e^z`).
     gamma : array_like, optional

@@ -160,7 +160,8 @@ void bind_lti(py::module_& m) {
       .def_readonly("phase_crossover", &StabilityMargins::phase_crossover)
       .def_readonly("gain_crossover", &StabilityMargins::gain_crossover)
       .def_readonly("phase_crossovers", &StabilityMargins::phase_crossovers)
-      .def_readonly("gain_crossovers", &StabilityMargins::gain_crossovers);
+      .def_readonly("gain_crossovers", &StabilityMargins::gain_crossovers)
+      .def_readonly("delay_margin", &StabilityMargins::delay_margin);
 
   py::class_<RootLocus>(m, "RootLocus", "Root locus of den(w) + K num(w) = 0.")
       .def_readonly("lambda_", &RootLocus::lambda)

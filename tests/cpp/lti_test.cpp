@@ -222,6 +222,34 @@ TEST(Margins, FractionalIntegratorHasConstantPhase) {
   EXPECT_TRUE(std::isinf(m.gain_margin));
 }
 
+TEST(Margins, CrossoversOnGridPointsAreExact) {
+  // 4/(s (s+1)^2): L(j1) = -2, so gm = 1/2 at 1 rad/s; 100/(s (s^2+10s+100)): L(j10) = -1/10.
+  // Both crossovers sit on points of the default grid (200 per decade from 1e-4).
+  const auto a = fracpp::stability_margins(Fotf::parse("4/(s^3 + 2 s^2 + s)"));
+  EXPECT_NEAR(a.gain_margin, 0.5, 1e-12);
+  EXPECT_NEAR(a.phase_crossover, 1.0, 1e-12);
+  const auto b = fracpp::stability_margins(Fotf::parse("100/(s^3 + 10 s^2 + 100 s)"));
+  EXPECT_NEAR(b.gain_margin, 10.0, 1e-11);
+  EXPECT_NEAR(b.phase_crossover, 10.0, 1e-11);
+  ASSERT_EQ(b.phase_crossovers.size(), 1);
+}
+
+TEST(Margins, FractionalIntegratorWithDelayClosedForm) {
+  // L = K e^(-T s) / s^a: |L| = 1 at wc = K^(1/a); phase -a pi/2 - T w reaches -pi at
+  // wp = (pi - a pi/2) / T; gm = wp^a / K, pm = pi - a pi/2 - T wc, delay margin pm / wc.
+  for (double a : {0.5, 0.8, 1.3, 1.7}) {
+    const double K = 1.7, T = 0.2;
+    const Fotf g = (Fotf::constant(K) / Fotf::parse("s^" + std::to_string(a))).with_delay(T);
+    const auto m = fracpp::stability_margins(g);
+    const double wc = std::pow(K, 1.0 / a), wp = (kPi - a * kPi / 2) / T, pm = kPi - a * kPi / 2 - T * wc;
+    EXPECT_NEAR(m.gain_crossover, wc, 1e-12 * wc) << a;
+    EXPECT_NEAR(m.phase_margin_deg, pm * 180.0 / kPi, 1e-9) << a;
+    EXPECT_NEAR(m.phase_crossover, wp, 1e-12 * wp) << a;
+    EXPECT_NEAR(m.gain_margin, std::pow(wp, a) / K, 1e-11 * std::pow(wp, a) / K) << a;
+    EXPECT_NEAR(m.delay_margin, pm / wc, 1e-11) << a;
+  }
+}
+
 TEST(RootLocus, BranchesStartAtPolesAndEndAtZeros) {
   // (s+2)/((s+1)(s+3)): integer case, closed-loop poles roots of s^2 + (4+K)s + 3 + 2K.
   const Fotf g = Fotf::parse("(s+2)/(s^2+4 s+3)");

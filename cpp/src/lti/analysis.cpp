@@ -151,67 +151,154 @@ StabilityResult stability(const Fotf& G, StabilityMethod method) {
   return r;
 }
 
+namespace {
+// Brent's method (Brent 1973, ch. 4: inverse quadratic interpolation safeguarded by bisection)
+// for f(t) = 0 on [a, b] with f(a) f(b) <= 0; returns t with |t - t*| <= xtol.
+template <class F>
+double brent_root(F&& f, double a, double b, double fa, double fb, double xtol) {
+  if (fa == 0.0) return a;
+  if (fb == 0.0) return b;
+  double c = a, fc = fa, d = b - a, e = d;
+  for (int it = 0; it < 200; ++it) {
+    if ((fb > 0) == (fc > 0)) {
+      c = a;
+      fc = fa;
+      d = e = b - a;
+    }
+    if (std::abs(fc) < std::abs(fb)) {
+      a = b; b = c; c = a;
+      fa = fb; fb = fc; fc = fa;
+    }
+    const double tol = 2.0 * std::numeric_limits<double>::epsilon() * std::abs(b) + 0.5 * xtol;
+    const double m = 0.5 * (c - b);
+    if (std::abs(m) <= tol || fb == 0.0) return b;
+    if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
+      double p, q;
+      const double s = fb / fa;
+      if (a == c) {
+        p = 2.0 * m * s;
+        q = 1.0 - s;
+      } else {
+        const double qa = fa / fc, r = fb / fc;
+        p = s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0));
+        q = (qa - 1.0) * (r - 1.0) * (s - 1.0);
+      }
+      if (p > 0) q = -q; else p = -p;
+      if (2.0 * p < std::min(3.0 * m * q - std::abs(tol * q), std::abs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = m;
+        e = d;
+      }
+    } else {
+      d = m;
+      e = d;
+    }
+    a = b;
+    fa = fb;
+    b += std::abs(d) > tol ? d : (m > 0 ? tol : -tol);
+    fb = f(b);
+  }
+  return b;
+}
+
+// Roots of f on the grid t (sorted): a sign change between t(i) and t(i+1), zero counted as
+// positive, so a root exactly on a grid point is found once (from the interval on its negative
+// side) and Brent returns that point itself.
+template <class F>
+void grid_roots(F&& f, const Eigen::VectorXd& t, const Eigen::VectorXd& ft, std::vector<double>* out) {
+  for (Eigen::Index i = 0; i + 1 < t.size(); ++i) {
+    const double fa = ft(i), fb = ft(i + 1);
+    if (!std::isfinite(fa) || !std::isfinite(fb) || (fa < 0) == (fb < 0)) continue;
+    const double r = brent_root([&](double x) { return f(i, x); }, t(i), t(i + 1), fa, fb, 1e-14);
+    if (out->empty() || r != out->back()) out->push_back(r);
+  }
+}
+
+double wrap_pm_deg(double phase_rad) {
+  double pm = std::fmod(phase_rad * 180.0 / kPi, 360.0);
+  if (pm < 0) pm += 360.0;
+  return pm - 180.0;
+}
+}  // namespace
+
 StabilityMargins stability_margins(const Fotf& L, double omega_min, double omega_max, int points_per_decade) {
   if (!(omega_min > 0) || !(omega_max > omega_min) || !std::isfinite(omega_max))
     throw std::invalid_argument("need 0 < omega_min < omega_max < inf");
   if (points_per_decade < 2) throw std::invalid_argument("points_per_decade must be >= 2");
   const double decades = std::log10(omega_max / omega_min);
   const Eigen::Index npts = static_cast<Eigen::Index>(std::ceil(decades * points_per_decade)) + 1;
-  Eigen::VectorXd w(npts);
-  for (Eigen::Index i = 0; i < npts; ++i) w(i) = omega_min * std::pow(10.0, decades * i / (npts - 1));
+  Eigen::VectorXd w(npts), t(npts);
+  for (Eigen::Index i = 0; i < npts; ++i) {
+    w(i) = omega_min * std::pow(10.0, decades * static_cast<double>(i) / static_cast<double>(npts - 1));
+    t(i) = std::log(w(i));
+  }
   const FoFrequencyResponse fr = frequency_response(L, w);
-  StabilityMargins m;
-  std::vector<double> gcs, pcs, gms, pms;
-  auto logmag = [&](double x) { return std::log(std::abs(L.evaluate(cd(0, x)))); };
-  for (Eigen::Index i = 0; i + 1 < npts; ++i) {
-    const double f0 = std::log(fr.magnitude(i)), f1 = std::log(fr.magnitude(i + 1));
-    if ((f0 <= 0) != (f1 <= 0) && std::isfinite(f0) && std::isfinite(f1)) {
-      double a = w(i), b = w(i + 1), fa = f0;
-      for (int it = 0; it < 200 && (b - a) > 1e-13 * b; ++it) {
-        const double mid = std::sqrt(a * b), fm = logmag(mid);
-        if ((fm <= 0) == (fa <= 0)) { a = mid; fa = fm; } else { b = mid; }
-      }
-      const double wc = std::sqrt(a * b);
-      const double ang = std::arg(L.evaluate(cd(0, wc))) * 180.0 / kPi;
-      double pm = std::fmod(ang, 360.0);
-      if (pm < 0) pm += 360.0;
-      gcs.push_back(wc);
-      pms.push_back(pm - 180.0);
-    }
-    // Phase crossings of -180 + 360 k in the unwrapped phase.
-    const double g0 = (fr.phase(i) + kPi) / (2 * kPi), g1 = (fr.phase(i + 1) + kPi) / (2 * kPi);
-    if (std::floor(g0) != std::floor(g1)) {
-      const double level = 2 * kPi * std::max(std::floor(g0), std::floor(g1)) - kPi;
-      double a = w(i), b = w(i + 1), pa = fr.phase(i), pb = fr.phase(i + 1);
-      for (int it = 0; it < 200 && (b - a) > 1e-13 * b; ++it) {
-        const double mid = std::sqrt(a * b);
-        double pmid = std::arg(L.evaluate(cd(0, mid)));
-        const double guess = 0.5 * (pa + pb);
-        pmid += 2 * kPi * std::round((guess - pmid) / (2 * kPi));
-        if ((pmid - level > 0) == (pa - level > 0)) { a = mid; pa = pmid; } else { b = mid; pb = pmid; }
-      }
-      const double wp = std::sqrt(a * b);
-      pcs.push_back(wp);
-      gms.push_back(1.0 / std::abs(L.evaluate(cd(0, wp))));
+  // Everything is a function of t = log omega; the phase is frequency_response's continuation,
+  // independent of the grid, so it is continuous between the grid points too.
+  auto omega_of = [](double x) { return std::exp(x); };
+  auto log_mag = [&](Eigen::Index, double x) { return std::log(std::abs(L.evaluate(cd(0, omega_of(x))))); };
+  // Inside the bracket [w(i), w(i+1)] the phase continues from w(i): the delay's part exactly,
+  // the rest as the principal angle of L(jx) / L(jw(i)) while that stays below pi/2 (a
+  // resonance sharper than the grid: the full continuation from frequency_response).
+  auto phase_at = [&](Eigen::Index i, double x) {
+    const double wx = omega_of(x), lag = L.delay() * (wx - w(i));
+    const cd ratio = L.evaluate(cd(0, wx)) / L.evaluate(cd(0, w(i))) * std::polar(1.0, lag);
+    const double turn = std::arg(ratio);
+    if (std::abs(turn) < kPi / 2) return fr.phase(i) + turn - lag;
+    Eigen::VectorXd one(1);
+    one(0) = wx;
+    return frequency_response(L, one).phase(0);
+  };
+  std::vector<double> gcs_t, pcs_t;
+  Eigen::VectorXd lm(npts);
+  for (Eigen::Index i = 0; i < npts; ++i) lm(i) = std::log(fr.magnitude(i));
+  grid_roots(log_mag, t, lm, &gcs_t);
+  // Phase crossovers: phase = -pi + 2 pi k for each k the grid's phase passes.
+  const double kmin = std::floor((fr.phase.minCoeff() + kPi) / (2 * kPi));
+  const double kmax = std::ceil((fr.phase.maxCoeff() + kPi) / (2 * kPi));
+  if (std::isfinite(kmin) && std::isfinite(kmax) && kmax - kmin < 1e6) {
+    for (double k = kmin; k <= kmax; k += 1.0) {
+      const double level = 2 * kPi * k - kPi;
+      auto f = [&](Eigen::Index i, double x) { return phase_at(i, x) - level; };
+      Eigen::VectorXd fk = fr.phase.array() - level;
+      grid_roots(f, t, fk, &pcs_t);
     }
   }
-  m.gain_crossovers = Eigen::Map<Eigen::VectorXd>(gcs.data(), static_cast<Eigen::Index>(gcs.size()));
-  m.phase_crossovers = Eigen::Map<Eigen::VectorXd>(pcs.data(), static_cast<Eigen::Index>(pcs.size()));
+  std::sort(pcs_t.begin(), pcs_t.end());
+  pcs_t.erase(std::unique(pcs_t.begin(), pcs_t.end()), pcs_t.end());
+  StabilityMargins m;
+  m.gain_crossovers.resize(static_cast<Eigen::Index>(gcs_t.size()));
+  m.phase_crossovers.resize(static_cast<Eigen::Index>(pcs_t.size()));
   m.gain_margin = kInf;
   m.phase_crossover = kNaN;
-  for (std::size_t i = 0; i < gms.size(); ++i) {
-    if (std::isinf(m.gain_margin) || std::abs(std::log(gms[i])) < std::abs(std::log(m.gain_margin))) {
-      m.gain_margin = gms[i];
-      m.phase_crossover = pcs[i];
+  for (std::size_t i = 0; i < pcs_t.size(); ++i) {
+    const double wp = omega_of(pcs_t[i]);
+    m.phase_crossovers(static_cast<Eigen::Index>(i)) = wp;
+    const double gm = 1.0 / std::abs(L.evaluate(cd(0, wp)));
+    if (std::isinf(m.gain_margin) || std::abs(std::log(gm)) < std::abs(std::log(m.gain_margin))) {
+      m.gain_margin = gm;
+      m.phase_crossover = wp;
     }
   }
   m.phase_margin_deg = kInf;
   m.gain_crossover = kNaN;
-  for (std::size_t i = 0; i < pms.size(); ++i) {
-    if (std::abs(pms[i]) < std::abs(m.phase_margin_deg)) {
-      m.phase_margin_deg = pms[i];
-      m.gain_crossover = gcs[i];
+  m.delay_margin = kInf;
+  for (std::size_t i = 0; i < gcs_t.size(); ++i) {
+    const double wc = omega_of(gcs_t[i]);
+    m.gain_crossovers(static_cast<Eigen::Index>(i)) = wc;
+    const Eigen::Index k = std::min<Eigen::Index>(
+        npts - 2, static_cast<Eigen::Index>(std::upper_bound(t.data(), t.data() + npts, gcs_t[i]) - t.data()) - 1);
+    const double pm = wrap_pm_deg(phase_at(std::max<Eigen::Index>(k, 0), gcs_t[i]));
+    if (std::abs(pm) < std::abs(m.phase_margin_deg)) {
+      m.phase_margin_deg = pm;
+      m.gain_crossover = wc;
     }
+    // The extra delay that turns this crossover into a -180 deg crossing: the phase lag still
+    // available, taken in [0, 360) degrees.
+    const double lag = (pm < 0 ? pm + 360.0 : pm) * kPi / 180.0;
+    m.delay_margin = std::min(m.delay_margin, lag / wc);
   }
   return m;
 }

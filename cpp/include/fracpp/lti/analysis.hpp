@@ -75,11 +75,16 @@ struct StabilityMargins {
   double phase_margin_deg = 0.0;      ///< inf if |L| never crosses 1
   double phase_crossover = 0.0;       ///< frequency of gain_margin (NaN if none)
   double gain_crossover = 0.0;        ///< frequency of phase_margin_deg (NaN if none)
-  Eigen::VectorXd phase_crossovers;   ///< all -180 deg crossings found
-  Eigen::VectorXd gain_crossovers;    ///< all |L| = 1 crossings found
+  Eigen::VectorXd phase_crossovers;   ///< all -180 deg crossings found, ascending
+  Eigen::VectorXd gain_crossovers;    ///< all |L| = 1 crossings found, ascending
+  /// Smallest extra delay that makes the loop marginally stable: min over the gain crossovers
+  /// of (phase margin taken in [0, 360) deg, in rad) / omega_c; inf if |L| never crosses 1.
+  double delay_margin = 0.0;
 };
-/// Scans a log grid (points_per_decade) over [omega_min, omega_max], brackets sign changes of
-/// log|L| and of (unwrapped phase + pi) mod 2 pi and refines each by bisection to 1e-12 relative.
+/// Scans a log grid (points_per_decade) over [omega_min, omega_max] for sign changes of log|L|
+/// and of the continuous phase + pi - 2 pi k (frequency_response's unwrapping, which does not
+/// depend on the grid), counting a zero on a grid point once, and refines each by Brent's
+/// method (Brent 1973, ch. 4) in log omega to 1e-14, i.e. about 1e-14 relative in omega.
 StabilityMargins stability_margins(const Fotf& L, double omega_min = 1e-4, double omega_max = 1e4,
                                    int points_per_decade = 200);
 

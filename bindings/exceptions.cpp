@@ -1,10 +1,14 @@
 // Every exception type that crosses into Python, registered in one place. std::invalid_argument
 // and std::domain_error (every argument check of the core) become ValueError through pybind11's
-// defaults; the Peltier link and device faults get typed exceptions under one base.
+// defaults; the Peltier link and device faults get typed exceptions under one base; an
+// interrupted computation (fracpp::Interrupted) re-raises the interpreter's KeyboardInterrupt.
 #include "bind.hpp"
+
+#include <pythread.h>
 
 #include <string>
 
+#include "fracpp/common/interrupt.hpp"
 #include "fracpp/peltier/client.hpp"
 #include "fracpp/peltier/serial.hpp"
 
@@ -21,6 +25,35 @@ struct ExceptionTypes {
 ExceptionTypes* g_exc = nullptr;
 
 void raise_as(const py::object& type, const std::string& what) { PyErr_SetString(type.ptr(), what.c_str()); }
+
+// Signals reach Python handlers on the main thread only, so only its long calls poll them; the
+// exception a handler raised (KeyboardInterrupt for SIGINT) is kept until the C++ stack has
+// unwound and then restored as the call's exception.
+unsigned long g_main_thread = 0;
+struct PendingError {
+  PyObject *type = nullptr, *value = nullptr, *traceback = nullptr;
+};
+PendingError g_pending;  // main thread only
+
+bool python_interrupt_check() {
+  if (PyThread_get_thread_ident() != g_main_thread || !Py_IsInitialized()) return false;
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() == 0) return false;
+  Py_XDECREF(g_pending.type);
+  Py_XDECREF(g_pending.value);
+  Py_XDECREF(g_pending.traceback);
+  PyErr_Fetch(&g_pending.type, &g_pending.value, &g_pending.traceback);
+  return true;
+}
+
+void raise_interrupted() {
+  if (PyThread_get_thread_ident() == g_main_thread && g_pending.type != nullptr) {
+    PyErr_Restore(g_pending.type, g_pending.value, g_pending.traceback);
+    g_pending = PendingError{};
+  } else {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+  }
+}
 
 }  // namespace
 
@@ -39,9 +72,14 @@ void bind_exceptions(py::module_& m) {
   g_exc->fault.attr("__doc__") =
       "A latched device fault (interlock); .fault_bits holds the device's fault code.";
 
+  g_main_thread = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  fracpp::set_interrupt_check(&python_interrupt_check);
+
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const fracpp::Interrupted&) {
+      raise_interrupted();
     } catch (const FaultError& e) {
       py::object exc = g_exc->fault(e.what());
       exc.attr("fault_bits") = e.fault_bits();

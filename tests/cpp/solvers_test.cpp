@@ -7,6 +7,7 @@
 
 #include "fracpp/calculus/convolution.hpp"
 #include "fracpp/calculus/weights.hpp"
+#include "fracpp/common/interrupt.hpp"
 #include "fracpp/solvers/fode.hpp"
 #include "fracpp/solvers/nested_history.hpp"
 
@@ -145,6 +146,24 @@ TEST(SolveFode, RelaxationMatchesMittagLeffler) {
     EXPECT_LT(end_error(model, Eigen::MatrixXd::Ones(1, 1), 1.0, 1.0 / 512, m, exact), 2e-5)
         << static_cast<int>(m);
   }
+}
+
+namespace {
+int g_interrupt_calls = 0;
+bool interrupt_on_third_call() { return ++g_interrupt_calls >= 3; }
+}  // namespace
+
+TEST(SolveFode, InstalledInterruptCheckStopsTheStepLoop) {
+  // The loop polls every 1024 steps: the third poll (step 2048) throws, far before step 20000.
+  g_interrupt_calls = 0;
+  const fracpp::InterruptCheck previous = fracpp::set_interrupt_check(&interrupt_on_third_call);
+  const auto model = relaxation(true);
+  EXPECT_THROW(fracpp::solve_fode(model, 0.0, 1.0, Eigen::MatrixXd::Ones(1, 1), 1.0 / 20000), fracpp::Interrupted);
+  EXPECT_EQ(g_interrupt_calls, 3);
+  EXPECT_EQ(fracpp::set_interrupt_check(previous), &interrupt_on_third_call);
+  g_interrupt_calls = 0;
+  EXPECT_TRUE(fracpp::solve_fode(model, 0.0, 1.0, Eigen::MatrixXd::Ones(1, 1), 1.0 / 4096).success);
+  EXPECT_EQ(g_interrupt_calls, 0);
 }
 
 TEST(SolveFode, RelaxationConvergenceOrders) {

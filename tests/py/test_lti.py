@@ -1,5 +1,10 @@
 """Python API of fracpp.lti: construction, algebra, frequency response and margins against
 python-control in the integer-order limit, stability checks, plots render, ValueErrors."""
+import os
+import signal
+import threading
+import time
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -106,6 +111,77 @@ def test_margins_match_python_control(num, den):
         assert m.pm == pytest.approx(pm, abs=1e-6)
         assert m.wgc == pytest.approx(wgc, rel=1e-6)
     assert m.sm == pytest.approx(sm, rel=1e-2)
+
+
+@pytest.mark.parametrize("num,den,gm,wpc", [([4], [1, 2, 1, 0], 0.5, 1.0), ([100], [1, 10, 100, 0], 10.0, 10.0)])
+def test_margins_at_crossovers_on_grid_points(num, den, gm, wpc):
+    # L(j wpc) = -1/gm exactly, and wpc is a point of the default grid (200 per decade from
+    # 1e-4): the crossing was reported one grid step late (gm 0.5117 at 1.0116 rad/s).
+    m = fracpp.stability_margins(fracpp.tf(num, den))
+    assert m.gm == pytest.approx(gm, rel=1e-12) and m.wpc == pytest.approx(wpc, rel=1e-12)
+    ref = control.stability_margins(control.tf(num, den))
+    assert m.gm == pytest.approx(ref[0], rel=1e-9) and m.wpc == pytest.approx(ref[3], rel=1e-9)
+
+
+def random_loop(rng):
+    """A strictly proper integer-order loop with its dynamics in [0.1, 10] rad/s: real and
+    complex poles (some loops with an integrator), minimum-phase zeros, a log-uniform gain."""
+    den = np.array([1.0])
+    for _ in range(rng.integers(1, 4)):
+        if rng.random() < 0.5:
+            den = np.polymul(den, [1.0, 10 ** rng.uniform(-1, 1)])
+        else:
+            wn, zeta = 10 ** rng.uniform(-1, 1), rng.uniform(0.15, 0.9)
+            den = np.polymul(den, [1.0, 2 * zeta * wn, wn * wn])
+    if rng.random() < 0.4:
+        den = np.polymul(den, [1.0, 0.0])
+    num = np.array([1.0])
+    for _ in range(rng.integers(0, len(den) - 1)):
+        num = np.polymul(num, [1.0, 10 ** rng.uniform(-1, 1)])
+    k = 10 ** rng.uniform(-1, 2) * abs(np.polyval(den, 1j)) / abs(np.polyval(num, 1j))
+    return list(k * num), list(den)
+
+
+def test_margins_match_python_control_on_random_loops():
+    rng = np.random.default_rng(20261217)
+    compared = 0
+    while compared < 200:
+        num, den = random_loop(rng)
+        gm, pm, _, w180, wc, _ = control.stability_margins(control.tf(num, den), returnall=True)
+        w180, wc = np.sort(w180[w180 > 0]), np.sort(wc[wc > 0])
+        if np.any((w180 < 1e-3) | (w180 > 1e3)) or np.any((wc < 1e-3) | (wc > 1e3)):
+            continue  # crossings outside the searched band [1e-4, 1e4] are not comparable
+        compared += 1
+        m = fracpp.stability_margins(fracpp.tf(num, den))
+        np.testing.assert_allclose(m.phase_crossovers, w180, rtol=1e-6, err_msg=str((num, den)))
+        np.testing.assert_allclose(m.gain_crossovers, wc, rtol=1e-6, err_msg=str((num, den)))
+        ref = control.stability_margins(control.tf(num, den))
+        if np.isinf(ref[0]):
+            assert np.isinf(m.gm)
+        else:
+            assert m.gm == pytest.approx(ref[0], rel=1e-6) and m.wpc == pytest.approx(ref[3], rel=1e-6)
+        if np.isinf(ref[1]):
+            assert np.isinf(m.pm)
+        else:
+            assert m.pm == pytest.approx(ref[1], abs=1e-6) and m.wgc == pytest.approx(ref[4], rel=1e-6)
+
+
+@pytest.mark.parametrize("alpha", [0.4, 0.9, 1.5])
+def test_margins_fractional_integrator_with_delay_closed_form(alpha):
+    # L = K e^(-T s) / s^alpha: wc = K^(1/alpha), pm = 180 - 90 alpha - T wc (deg),
+    # wpc = (pi - alpha pi / 2) / T, gm = wpc^alpha / K; delay margin pm / wc (pm in rad).
+    K, T = 2.5, 0.15
+    g = fracpp.tf([K], [1.0], delay=T) / fracpp.tf(f"s^{alpha}")
+    gm, pm, _, wpc, wgc, _ = fracpp.stability_margins(g)
+    wc = K ** (1 / alpha)
+    pm_rad = np.pi - alpha * np.pi / 2 - T * wc
+    wp = (np.pi - alpha * np.pi / 2) / T
+    assert wgc == pytest.approx(wc, rel=1e-12)
+    assert pm == pytest.approx(np.degrees(pm_rad), abs=1e-9)
+    assert wpc == pytest.approx(wp, rel=1e-12)
+    assert gm == pytest.approx(wp ** alpha / K, rel=1e-11)
+    core = fracpp._core.fotf_stability_margins(g._c, 1e-4, 1e4, 200)
+    assert core.delay_margin == pytest.approx(pm_rad / wc, rel=1e-11)
 
 
 def test_margins_integrator_with_delay_closed_form():
@@ -260,3 +336,26 @@ def test_hostile_strings_raise_value_error():
         fracpp.tf("1/(s^1e308 + 1)")
     g = fracpp.tf("(" * 100 + "s" + ")" * 100)
     assert g(0.5j) == pytest.approx(0.5j)
+
+
+def interrupted_after(seconds, call):
+    """Runs call() with a SIGINT sent to this process after `seconds`; returns the elapsed time
+    if call() raised KeyboardInterrupt (fails otherwise)."""
+    timer = threading.Timer(seconds, os.kill, (os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            call()
+    finally:
+        timer.cancel()
+    return time.perf_counter() - t0
+
+
+def test_ctrl_c_interrupts_a_long_step_response():
+    # 2e6 samples of a fractional step response take > 20 s (about 15 us each by NILT); the
+    # C++ loop polls the interpreter's signals and raises KeyboardInterrupt within a few ms.
+    g = fracpp.tf("1/(s^0.5 + 1)")
+    t = np.linspace(0.0, 100.0, 2_000_000)
+    assert interrupted_after(0.2, lambda: fracpp.step_response(g, t)) < 3.0
+    assert fracpp.step_response(g, t[:5]).outputs.shape[-1] == 5  # the next call runs normally

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "fracpp/common/interrupt.hpp"
 #include "fracpp/common/validate.hpp"
 
 namespace fracpp {
@@ -654,7 +655,9 @@ Eigen::VectorXd phase_and_values(const FoPolynomial& p, const Eigen::Ref<const E
   double w = std::min(low_dominance(p, 100.0), 1.0);
   double phi = std::arg(poly_eval_jw(p, w));
   phi += 2 * kPi * std::round((anchor_phase - phi) / (2 * kPi));
-  for (Eigen::Index k : order) {
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    check_interrupt_every(i, 4096);
+    const Eigen::Index k = order[i];
     const double wk = omega(k);
     if (wk <= 0.0) {
       out(k) = anchor_phase;

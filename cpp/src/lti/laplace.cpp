@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "fracpp/common/interrupt.hpp"
 #include "fracpp/common/validate.hpp"
 #include "fracpp/lti/roots.hpp"
 
@@ -200,6 +201,7 @@ InverseLaplaceResult run(const Fn& F, const Eigen::Ref<const Eigen::VectorXd>& t
   res.nodes = n;
   double fmax = 0.0, emax = 0.0;
   for (Eigen::Index i = 0; i < t.size(); ++i) {
+    check_interrupt_every(static_cast<std::size_t>(i), 1024);
     if (t(i) == 0.0) {
       res.f(i) = initial_value;
       res.error_estimate(i) = 0.0;

@@ -11,6 +11,7 @@
 
 #include "fracpp/calculus/convolution.hpp"
 #include "fracpp/calculus/weights.hpp"
+#include "fracpp/common/interrupt.hpp"
 #include "fracpp/common/validate.hpp"
 #include "fracpp/solvers/nested_history.hpp"
 
@@ -194,6 +195,7 @@ class Solver {
     }
 
     for (Eigen::Index n = first; n <= N_; ++n) {
+      check_interrupt_every(static_cast<std::size_t>(n), 1024);
       const double t = res_.t(n);
       for (Eigen::Index i = 0; i < n_; ++i) {
         const OrderData& od = orders_[state_order_[i]];

@@ -8,6 +8,7 @@
 
 #include "fracpp/calculus/convolution.hpp"
 #include "fracpp/calculus/weights.hpp"
+#include "fracpp/common/interrupt.hpp"
 #include "fracpp/common/validate.hpp"
 #include "fracpp/solvers/nested_history.hpp"
 
@@ -97,6 +98,7 @@ MultitermResult solve_multiterm(const Eigen::Ref<const Eigen::VectorXd>& coeffs,
   hist.push(1);
 
   for (Eigen::Index n = 1; n <= N; ++n) {
+    check_interrupt_every(static_cast<std::size_t>(n), 1024);
     const double tau = h * static_cast<double>(n);
     double taylor = 0.0, pw = 1.0, fact = 1.0;
     for (Eigen::Index j = 0; j < m0; ++j) {

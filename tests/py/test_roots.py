@@ -122,3 +122,48 @@ def test_first_sheet_roots_bad_input():
         fracpp.first_sheet_roots([1, 1], [-0.5, 0])
     with pytest.raises(ValueError, match="all zero"):
         fracpp.first_sheet_roots([0, 0], [0.5, 0])
+
+
+def principal_roots_mpmath(coefficients, exponents, radii, n_angles=24):
+    """First-sheet roots of sum_j c_j s^e_j (principal branch) by mpmath.findroot from a polar
+    grid of starting points, kept when |D(s)| is at rounding level, |arg s| <= pi, merged."""
+    c = [mpmath.mpf(x) for x in coefficients]
+    e = [mpmath.mpf(x) for x in exponents]
+
+    def d(s):
+        return mpmath.fsum(cj * mpmath.power(s, ej) for cj, ej in zip(c, e))
+
+    found = []
+    with mpmath.workdps(30):
+        for r in radii:
+            for k in range(n_angles):
+                s0 = mpmath.mpc(r * np.cos(np.pi * (k + 0.5) / n_angles * 2 - np.pi),
+                                r * np.sin(np.pi * (k + 0.5) / n_angles * 2 - np.pi))
+                try:
+                    s = mpmath.findroot(d, s0, tol=1e-25, maxsteps=100)
+                except (ValueError, ZeroDivisionError):
+                    continue
+                if abs(d(s)) > 1e-20 or abs(mpmath.arg(s)) > mpmath.pi:
+                    continue
+                s = complex(s)
+                if all(abs(s - o) > 1e-8 * (1 + abs(s)) for o in found):
+                    found.append(s)
+    return sorted(found, key=lambda z: (round(z.real, 6), z.imag))
+
+
+@pytest.mark.parametrize("text,coefficients,exponents", [
+    ("1/(s^0.999 + s^0.001 + 1)", [1, 1, 1], [0.999, 0.001, 0]),
+    ("1/(s^1.999 + 0.5 s^0.999 + 1)", [1, 0.5, 1], [1.999, 0.999, 0]),
+    ("1/(s^2.5 + 2 s^1.25 + 3 s^0.005 + 1)", [1, 2, 3, 1], [2.5, 1.25, 0.005, 0]),
+])
+def test_fine_commensurate_orders_take_the_search_and_match_mpmath(text, coefficients, exponents):
+    # lambda = 1000 (or 200): fractional degree 999 to 1999, far above COMPANION_MAX_DEGREE; a
+    # companion eigenproblem of that size took 27 s. The search's poles against mpmath.
+    g = fracpp.tf(text)
+    roots = _core.fotf_pole_roots(g._c)
+    assert roots.method.name == "search"
+    got = sorted(complex(p) for p in fracpp.poles(g))
+    ref = principal_roots_mpmath(coefficients, exponents, radii=(0.3, 1.0, 2.0, 4.0))
+    assert len(got) == len(ref), (got, ref)
+    for p, r in zip(sorted(got, key=lambda z: (round(z.real, 6), z.imag)), ref):
+        assert abs(p - r) <= 1e-9 * abs(r), (p, r)

@@ -562,6 +562,9 @@ class StabilityMargins:
     Gain and phase margins of a loop.
     """
     @property
+    def delay_margin(self) -> float:
+        ...
+    @property
     def gain_crossover(self) -> float:
         ...
     @property

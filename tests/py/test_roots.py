@@ -162,7 +162,7 @@ def test_fine_commensurate_orders_take_the_search_and_match_mpmath(text, coeffic
     g = fracpp.tf(text)
     roots = _core.fotf_pole_roots(g._c)
     assert roots.method.name == "search"
-    got = sorted(complex(p) for p in fracpp.poles(g))
+    got = [complex(p) for p in fracpp.poles(g)]
     ref = principal_roots_mpmath(coefficients, exponents, radii=(0.3, 1.0, 2.0, 4.0))
     assert len(got) == len(ref), (got, ref)
     for p, r in zip(sorted(got, key=lambda z: (round(z.real, 6), z.imag)), ref):

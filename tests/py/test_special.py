@@ -192,7 +192,7 @@ def test_overflow_only_where_the_value_overflows():
     (lambda: fracpp.mittag_leffler(1.0, np.nan), "alpha"),
     (lambda: fracpp.mittag_leffler(1.0, 0.5, np.inf), "beta"),
     (lambda: fracpp.mittag_leffler(1.0, 0.5, 1.0, -1.0), "gamma"),
-    (lambda: fracpp.mittag_leffler(1.0, 1.5, 1.0, 2.0), "alpha"),
+    (lambda: fracpp.mittag_leffler(1.0, 2.5, 1.0, 2.0), "alpha"),
     (lambda: fracpp.mittag_leffler(np.nan, 0.5), "z"),
     (lambda: fracpp.mittag_leffler([1.0, 2.0], 0.5 + 1j), "alpha"),
     (lambda: fracpp.mittag_leffler("x", 0.5), "z"),

@@ -268,6 +268,11 @@ def section_growth():
             ratio = f"{ts[2] / ts[1]:10.2f}" if len(ts) == 3 else ""
             print(f"  {method + ' (' + label + ')':<32}" + "".join(f"{x:10.3f}" for x in ts)
                   + ratio)
+    print("  (flmm2 grows faster than the other methods because of its setup, not its steps: Lubich's "
+          "starting weights need one full-length FFT convolution of the weights with n^g per "
+          "exponent g (3 to 6 of them), transforms of 2-4 million points whose working set "
+          "leaves the cache; at N = 1e6 they are about half of flmm2's time, 4.5 of 9.0 s CPU "
+          "measured under load, 0.33 of 0.57 s at N = 1e5)")
     print("\n  Python right-hand side (solve_fode, D^0.8 y = -10 y, analytic jac):")
     for method in ("pi-pc", "pi-trapezoidal", "flmm2"):
         ts = []

@@ -5,6 +5,7 @@ option(FRACPP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FRACPP_BUILD_PYTHON "Build the pybind11 module fracpp._core" OFF)
 option(FRACPP_STRICT "Treat compiler warnings as errors" OFF)
 option(FRACPP_BUILD_BENCH "Build the Google Benchmark timings under bench/cpp" OFF)
+include(cmake/fracppSanitize.cmake)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -60,6 +61,10 @@ endif()
 
 if(FRACPP_BUILD_BENCH)
   add_subdirectory(bench/cpp)
+endif()
+
+if(FRACPP_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(NOT SKBUILD)

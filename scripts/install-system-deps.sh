@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian/Ubuntu packages fracpp builds against, only those that are missing.
 # Uses sudo when not run as root. Safe to run again: with everything present it does nothing.
+# With --clang it also installs clang, its sanitizer and libFuzzer runtimes and llvm-symbolizer
+# (`make sanitize`, `make fuzz`).
 set -euo pipefail
 
 packages=(build-essential pkg-config ccache libeigen3-dev libsundials-dev libnlopt-cxx-dev libgtest-dev
           libbenchmark-dev
           gcc-avr avr-libc binutils-avr simavr)   # the ATmega328P firmware and its simulated self-test
+if [ "${1:-}" = "--clang" ]; then
+  packages+=(clang libclang-rt-dev libomp-dev llvm)   # libomp: SUNDIALS's CMake config asks for OpenMP
+fi
 # Python itself: a machine whose python3 already has venv, ensurepip and headers needs no more.
 if ! command -v python3 >/dev/null 2>&1 ||
    ! python3 -c 'import venv, ensurepip, sysconfig, os, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' 2>/dev/null; then

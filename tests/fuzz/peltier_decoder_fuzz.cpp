@@ -1,8 +1,6 @@
 // libFuzzer target for the Peltier frame decoder and device core (not run by make test).
-//   clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -I cpp/include
-//     tests/fuzz/peltier_decoder_fuzz.cpp cpp/src/peltier/protocol.cpp cpp/src/peltier/device_core.cpp
-//     -o build/peltier_decoder_fuzz && build/peltier_decoder_fuzz -max_total_time=600
-// (one command line).
+// `make fuzz` builds it in build/sanitize (clang, -fsanitize=fuzzer,address,undefined) and
+// bench/bench_fuzz.py runs it for a fixed budget from a seed corpus of encoder-made frames.
 // Without clang, -DFRACPP_FUZZ_REPLAY builds a driver that replays files given on the command line.
 //
 // Invariants checked on every input (abort on violation):

@@ -2,7 +2,8 @@
 
 1. fracpp's fractional-calculus core: a few results against their closed forms and three
    figures (Mittag-Leffler relaxation curves, a fractional derivative against its closed form,
-   the Bode plot of an Oustaloup approximation of s^0.5 against the ideal operator).
+   the Bode plot of an Oustaloup approximation of s^0.5 against the ideal operator and the
+   band-limited operator it tends to, with its phase ripple per order N).
 2. The lab: the Peltier emulator is started faster than real time and the identification
    workflow of dissertation section 7.1 runs on the 2x2 platform through the real serial
    protocol (:func:`fracpp.lab.workflow.platform_workflow`); the report goes to
@@ -111,24 +112,34 @@ def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,
     # 3. Oustaloup approximation of s^0.5 over [0.01, 100] rad/s, N = 2 (and N = 5).
     omega = np.logspace(-4, 4, 400)
     ideal = (1j * omega) ** 0.5
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
+    wb, wh = 0.01, 100.0
+    fig, (ax1, ax2, ax3) = plt.subplots(3, 1, figsize=(6, 7.5), sharex=True)
     ax1.semilogx(omega, 20 * np.log10(np.abs(ideal)), "k", lw=2, label="(j omega)^0.5")
     ax2.semilogx(omega, np.degrees(np.angle(ideal)), "k", lw=2)
-    print("\nOustaloup approximation of s^0.5 on [0.01, 100] rad/s:")
+    ax2.semilogx(omega, band_limited_phase_deg(omega, 0.5, wb, wh), "k:", lw=1.5,
+                 label="band-limited 0.5 [atan(w/wb) - atan(w/wh)]")
+    print(f"\nOustaloup approximation of s^0.5 on [{wb:g}, {wh:g}] rad/s:")
     for order in (2, 5):
-        g = fracpp.oustaloup(0.5, omega_b=0.01, omega_h=100.0, order=order)
+        g = fracpp.oustaloup(0.5, omega_b=wb, omega_h=wh, order=order)
         mag, phase, _ = g.frequency_response(omega)
         ax1.semilogx(omega, 20 * np.log10(mag), "--", label=f"Oustaloup N = {order}")
         ax2.semilogx(omega, np.degrees(phase), "--")
+        ax3.semilogx(omega, np.degrees(phase) - band_limited_phase_deg(omega, 0.5, wb, wh), "--",
+                     label=f"N = {order} against the band-limited operator")
         band = (omega >= 0.1) & (omega <= 10)
         report = g.error_report(omega[band], alpha=0.5)
         print(f"  N = {order}: phase at 1 rad/s {np.degrees(g.frequency_response(1.0).phase):.8f}"
               f" deg; on [0.1, 10] rad/s max error {report.max_abs_magnitude_db:.3f} dB, "
               f"{report.max_abs_phase_deg:.3f} deg")
-    ax1.set(ylabel="magnitude (dB)", title="Oustaloup approximation of s^0.5")
+    _explain_oustaloup(fracpp, 0.5, wb, wh)
+    ax1.set(ylabel="magnitude (dB)", title="Oustaloup approximation of s^0.5 on [0.01, 100] rad/s")
     ax1.legend(fontsize=8)
-    ax2.set(xlabel="omega (rad/s)", ylabel="phase (deg)")
-    for ax in (ax1, ax2):
+    ax2.set(ylabel="phase (deg)")
+    ax2.legend(fontsize=8)
+    ax3.axhline(0.0, color="k", lw=0.8)
+    ax3.set(xlabel="omega (rad/s)", ylabel="phase ripple (deg)", xlim=(1e-3, 1e3), ylim=(-2, 2))
+    ax3.legend(fontsize=8)
+    for ax in (ax1, ax2, ax3):
         ax.grid(True, which="both", alpha=0.3)
     written.append(folder / "oustaloup_bode.png")
     fig.savefig(written[-1], dpi=120, bbox_inches="tight")
@@ -138,6 +149,52 @@ def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,
     if lab:
         written += run_lab_demo(folder / "lab", speed=speed, quick=quick, lockstep=lockstep)
     return written
+
+
+def band_limited_phase_deg(omega, alpha, omega_b, omega_h):
+    """Phase in degrees of the band-limited operator ((1 + s/omega_b) / (1 + s/omega_h))^alpha,
+    alpha [atan(w / omega_b) - atan(w / omega_h)]: what Oustaloup's filter approximates as N grows
+    (its phase reaches alpha 90 deg only for omega_b << w << omega_h)."""
+    omega = np.asarray(omega, dtype=float)
+    return np.degrees(alpha * (np.arctan(omega / omega_b) - np.arctan(omega / omega_h)))
+
+
+#: Orders of the ripple table and the wider band of the demo's Oustaloup explanation.
+RIPPLE_ORDERS = (2, 3, 5, 8)
+WIDE_BAND = (1e-4, 1e4)
+#: Its order: twice N = 5 for twice the decades, the same density of zeros and poles.
+WIDE_ORDER = 10
+
+
+def _explain_oustaloup(fracpp, alpha, wb, wh):
+    """Why N = 5 reads further from alpha 90 deg at 1 rad/s than N = 2: printed numbers."""
+    grid = np.logspace(np.log10(wb), np.log10(wh), 4001)
+    inner = np.logspace(-1.0, 1.0, 2001)  # [0.1, 10] rad/s, its ends included
+    target = band_limited_phase_deg(grid, alpha, wb, wh)
+    at1 = float(band_limited_phase_deg(1.0, alpha, wb, wh))
+    print(f"  Why N = 5 reads further from {alpha * 90:g} deg at 1 rad/s than N = 2: as N grows the "
+          f"filter tends to the band-limited\n  operator ((1 + s/wb)/(1 + s/wh))^{alpha:g}, whose "
+          f"phase {alpha:g} [atan(w/wb) - atan(w/wh)] is {at1:.4f} deg at 1 rad/s, not "
+          f"{alpha * 90:g}; around it\n  the phase ripples with 2N + 1 maxima, and N = 2 has a "
+          "ripple peak at 1 rad/s (the band's geometric centre).")
+    print(f"  Phase on [{wb:g}, {wh:g}] rad/s, max |error| in deg:\n"
+          "     N   ripple (vs band-limited)   vs band-limited at 1 rad/s   "
+          f"vs {alpha * 90:g} deg on [0.1, 10]")
+    for order in RIPPLE_ORDERS:
+        g = fracpp.oustaloup(alpha, omega_b=wb, omega_h=wh, order=order)
+        phase = np.degrees(g.frequency_response(grid).phase)
+        peak = float(np.degrees(g.frequency_response(1.0).phase)) - at1
+        mid = np.degrees(g.frequency_response(inner).phase)
+        print(f"    {order:2d}   {np.max(np.abs(phase - target)):24.4f}   {peak:+26.4f}   "
+              f"{np.max(np.abs(mid - alpha * 90)):18.4f}")
+    lo, hi = WIDE_BAND
+    g = fracpp.oustaloup(alpha, omega_b=lo, omega_h=hi, order=WIDE_ORDER)
+    phase = np.degrees(g.frequency_response(inner).phase)
+    print(f"  A wider band [{lo:g}, {hi:g}] rad/s, N = {WIDE_ORDER} (zeros and poles as dense "
+          f"as N = 5 on [{wb:g}, {wh:g}]): phase at 1 rad/s "
+          f"{float(np.degrees(g.frequency_response(1.0).phase)):.4f} deg (band-limited "
+          f"{float(band_limited_phase_deg(1.0, alpha, lo, hi)):.4f}), max error against "
+          f"{alpha * 90:g} deg on [0.1, 10] rad/s {np.max(np.abs(phase - alpha * 90)):.4f} deg")
 
 
 def run_lab_demo(out, speed=None, quick=False, lockstep=False):

@@ -1,7 +1,9 @@
 """The showcase behind `make demo` runs end to end and writes real PNG figures."""
 import cmath
 import math
+import re
 
+import numpy as np
 import pytest
 
 import fracpp
@@ -66,3 +68,56 @@ def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
     for f in res.figures:
         assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert len(list((tmp_path / "records").glob("relay_y0_u1-*.csv"))) == 1
+
+
+def _oustaloup_phase_deg(omega, alpha, wb, wh, order):
+    """Phase of Oustaloup's filter from its published zeros and poles (Oustaloup et al. 2000),
+    evaluated here with numpy: sum_k atan(w / w_z,k) - atan(w / w_p,k)."""
+    k = np.arange(-order, order + 1)
+    mu = wh / wb
+    wz = wb * mu ** ((k + order + (1 - alpha) / 2) / (2 * order + 1))
+    wp = wb * mu ** ((k + order + (1 + alpha) / 2) / (2 * order + 1))
+    w = np.atleast_1d(omega)[:, None]
+    return np.degrees(np.sum(np.arctan(w / wz) - np.arctan(w / wp), axis=1))
+
+
+def test_demo_explains_the_oustaloup_phase_at_1_rad_s(tmp_path, capsys):
+    """N = 5 reads 44.44 deg at 1 rad/s against N = 2's 45.02 because the filter tends to the
+    band-limited operator, phase alpha [atan(w/wb) - atan(w/wh)] (44.4271 deg there), and N = 2
+    has a ripple peak at 1 rad/s: the printed numbers against those closed forms."""
+    assert fracpp.cli.main(["demo", "--out", str(tmp_path), "--no-lab"]) == 0
+    printed = capsys.readouterr().out
+    alpha, wb, wh = 0.5, 0.01, 100.0
+    bl1 = math.degrees(alpha * (math.atan(1 / wb) - math.atan(1 / wh)))
+    assert f"is {bl1:.4f} deg at 1 rad/s, not 45" in printed
+    rows = {int(m.group(1)): [float(x) for x in m.group(2, 3, 4)] for m in re.finditer(
+        r"^ {4}([ \d]\d) +(\d+\.\d{4}) +([+-]\d+\.\d{4}) +(\d+\.\d{4})$", printed, re.M)}
+    assert sorted(rows) == [2, 3, 5, 8]
+    w = np.logspace(-2, 2, 20001)  # a finer grid than the demo's, with 0.1 and 10 on it
+    inner = (w >= 0.1 * (1 - 1e-12)) & (w <= 10 * (1 + 1e-12))
+    bl = np.degrees(alpha * (np.arctan(w / wb) - np.arctan(w / wh)))
+    for order, (ripple, at1, vs45) in rows.items():
+        ph = _oustaloup_phase_deg(w, alpha, wb, wh, order)
+        assert ripple == pytest.approx(np.max(np.abs(ph - bl)), abs=2e-4)
+        assert at1 == pytest.approx(_oustaloup_phase_deg(1.0, alpha, wb, wh, order)[0] - bl1,
+                                    abs=1e-4)
+        assert vs45 == pytest.approx(np.max(np.abs(ph[inner] - 45.0)), abs=2e-4)
+    # N = 2's value at 1 rad/s is a ripple maximum: the phase error has a local peak there
+    e = _oustaloup_phase_deg(np.array([0.9, 1.0, 1.1]), alpha, wb, wh, 2) - \
+        np.degrees(alpha * (np.arctan(np.array([0.9, 1.0, 1.1]) / wb)
+                            - np.arctan(np.array([0.9, 1.0, 1.1]) / wh)))
+    assert e[1] > e[0] and e[1] > e[2] and rows[2][1] > 0.5
+    # and the ripple shrinks with N, so N = 5 is the better filter although further from 45 deg
+    assert rows[2][0] > rows[3][0] > rows[5][0] > rows[8][0]
+    m = re.search(r"A wider band \[0\.0001, 10000\] rad/s, N = 10 .*?: phase at 1 rad/s (\d+\.\d{4}) deg "
+                  r"\(band-limited (\d+\.\d{4})\), max error against 45 deg on \[0\.1, 10\] rad/s "
+                  r"(\d+\.\d{4}) deg", printed)
+    assert m, printed
+    wide = _oustaloup_phase_deg(w[inner], alpha, 1e-4, 1e4, 10)
+    assert float(m.group(1)) == pytest.approx(_oustaloup_phase_deg(1.0, alpha, 1e-4, 1e4, 10)[0],
+                                              abs=1e-4)
+    assert float(m.group(2)) == pytest.approx(
+        math.degrees(alpha * (math.atan(1e4) - math.atan(1e-4))), abs=1e-4)
+    assert float(m.group(3)) == pytest.approx(np.max(np.abs(wide - 45.0)), abs=2e-4)
+    # the wider band brings the filter's phase at 1 rad/s and over [0.1, 10] close to 45 deg
+    assert abs(float(m.group(1)) - 45.0) < 0.1 and float(m.group(3)) < 0.5

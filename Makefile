@@ -16,8 +16,11 @@ FUZZ_SECONDS ?= 60
 # ccache (installed by install-system-deps.sh, used by CMakeLists.txt when found) rewrites paths
 # under this checkout to relative ones, so the Python build (build/<wheel tag>), the C++ build
 # (build/cpp) and any other clone of fracpp hit one cached compile of each library source.
+# ccache keys on the compiler's name too: scikit-build-core compiles with g++ (Python's sysconfig
+# CXX), CMake alone would pick c++; exporting make's CXX (g++ unless set) gives both trees one.
 export CCACHE_BASEDIR := $(CURDIR)
 export CCACHE_NOHASHDIR := 1
+export CXX
 
 SOURCES := $(shell find cpp bindings python cmake examples -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.py' -o -name '*.pyi' -o -name 'py.typed' -o -name '*.txt' -o -name '*.in' -o -name '*.cmake' \) 2>/dev/null) CMakeLists.txt pyproject.toml
 CPP_TEST_SOURCES := $(wildcard tests/cpp/*.cpp tests/cpp/CMakeLists.txt)

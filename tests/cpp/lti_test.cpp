@@ -173,6 +173,17 @@ TEST(Commensurate, IrrationalOrdersAreNotCommensurate) {
   EXPECT_THROW(fracpp::pole_roots(g), std::domain_error);
 }
 
+TEST(Stability, ExplicitMatignonAboveItsDegreeLimitIsRefused) {
+  // lambda = 1000, degree 1001: the companion eigenproblem would take minutes.
+  const Fotf g = Fotf::parse("1/(s^1.001 + 1)");
+  EXPECT_THROW(fracpp::stability(g, fracpp::StabilityMethod::matignon), std::domain_error);
+  // s^1.001 = -1 at s = exp(+-j pi / 1.001): on the first sheet, |arg s| > pi / 2: stable.
+  const auto r = fracpp::stability(g);
+  EXPECT_EQ(r.method, "argument principle");
+  EXPECT_TRUE(r.stable);
+  EXPECT_EQ(r.rhp_poles, 0);
+}
+
 TEST(Stability, MatignonChecksOfTheIssue) {
   struct Case { const char* tf; bool stable; };
   for (const Case& c : {Case{"1/(s^1.5+1)", true}, Case{"1/(s^2.5+1)", false}, Case{"1/(s^1.9+1)", true},

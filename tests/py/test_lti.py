@@ -213,6 +213,17 @@ def test_irrational_orders_use_the_argument_principle():
         g.poles()
 
 
+def test_matignon_on_a_very_fine_commensurate_order_is_refused_not_a_hang():
+    # Found by test_properties_lti.py: lambda = 1000 made method="matignon" build a companion
+    # matrix of degree 10802 (no answer in 300 s). s^1.001 + 1 (degree 1001) has its roots at
+    # s = exp(+-j pi / 1.001): |arg s| = 179.8 deg, on the first sheet and in the left half plane.
+    g = fracpp.tf("1/(s^1.001 + 1)")
+    with pytest.raises(ValueError, match=r"fractional degree 1001 > 500.*argument principle"):
+        fracpp.stability(g, method="matignon")
+    r = fracpp.stability(g)
+    assert r.method == "argument principle" and r.stable and r.rhp_poles == 0
+
+
 def test_argument_principle_counts_an_irrational_rhp_pair_found_by_mpmath():
     # D(s) = s^sqrt5 - 0.5 s^sqrt2 + 1: mpmath locates a conjugate pair with Re s > 0.
     d = lambda s: s**mpmath.sqrt(5) - 0.5 * s**mpmath.sqrt(2) + 1  # noqa: E731

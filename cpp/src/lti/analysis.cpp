@@ -103,7 +103,13 @@ StabilityResult stability(const Fotf& G, StabilityMethod method) {
   const bool use_matignon = method == StabilityMethod::matignon ||
                             (method == StabilityMethod::automatic && c.commensurate && c.den_degree <= 300);
   if (use_matignon) {
-    const FoRoots roots = pole_roots(G, 1000, 100000);
+    if (c.commensurate && c.den_degree > kMatignonMaxDegree)
+      throw std::domain_error("stability(method='matignon'): lambda = " + std::to_string(c.lambda) +
+                              " gives a denominator of fractional degree " + std::to_string(c.den_degree) + " > " +
+                              std::to_string(kMatignonMaxDegree) +
+                              ", whose companion eigenproblem would take minutes; use method='argument "
+                              "principle' (or 'auto')");
+    const FoRoots roots = pole_roots(G, 1000, kMatignonMaxDegree);
     r.method = "matignon";
     double margin = kInf;
     for (Eigen::Index i = 0; i < roots.w.size(); ++i) {

@@ -45,6 +45,11 @@ FoRoots zero_roots(const Fotf& G, int max_denominator = 1000, int max_degree = k
 
 enum class StabilityMethod { automatic, matignon, argument_principle };
 
+/// The largest fractional degree for which stability() takes Matignon's criterion when asked
+/// explicitly: it needs every root in w, one dense companion eigenproblem whose cost grows as
+/// degree^3 (about 4 s at degree 500, and Eigen's solver cannot be interrupted).
+constexpr int kMatignonMaxDegree = 500;
+
 struct StabilityResult {
   bool stable = false;
   /// Matignon: min over all w roots of (lambda |arg w| - 90) degrees, i.e. the angular distance
@@ -64,7 +69,8 @@ struct StabilityResult {
 /// s^1.001) the argument principle on the Nyquist contour
 /// indented around the branch point s = 0: Z = (alpha_max - alpha_min)/2 - (phi(R) - phi(eps))/pi
 /// with phi the continuous arg D(jw), R and eps inside the asymptotic regimes where one term
-/// dominates by 1e6 (error of the count < 1e-5).
+/// dominates by 1e6 (error of the count < 1e-5). An explicit matignon request for a degree
+/// above kMatignonMaxDegree throws std::domain_error (use the argument principle).
 StabilityResult stability(const Fotf& G, StabilityMethod method = StabilityMethod::automatic);
 
 /// Gain and phase margins of the loop L(s) (negative unit feedback), python-control's

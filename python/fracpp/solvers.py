@@ -124,6 +124,8 @@ def solve_fode(fun, t_span, y0, alpha, dt, method="pi-trapezoidal", jac=None, ar
         y0 = y0.reshape(-1, 1)
     elif y0.ndim != 2:
         raise ValueError(f"y0 must have shape (n,) or (n, ceil(max alpha)), got {y0.shape}")
+    if y0.size == 0:
+        raise ValueError(f"y0 must hold at least one initial value, got shape {y0.shape}")
     try:
         alpha = np.atleast_1d(np.asarray(alpha, dtype=float))
     except (TypeError, ValueError):

@@ -345,6 +345,14 @@ def test_solve_fode_rhs_returning_none_is_named():
         fracpp.solve_fode(lambda t, y: "abc", (0, 1), [1.0], 0.5, 0.1)
 
 
+@pytest.mark.parametrize("y0", [[], [[]], np.zeros((0, 2))])
+def test_solve_fode_without_initial_values_is_a_value_error(y0):
+    # Found by test_properties_numerics.py: y0 = [[]] reached the right-hand side probe as an
+    # IndexError.
+    with pytest.raises(ValueError, match="y0 must hold at least one initial value"):
+        fracpp.solve_fode(lambda t, y: -y, (0, 1), y0, 0.5, 0.1)
+
+
 G1 = "1/(s+1)"
 
 

@@ -150,7 +150,7 @@ def _rhs(kind):
         return lambda t, y: np.zeros(len(y) + 1)
     if kind == "raises":
         def f(t, y):
-            raise ZeroDivisionError("the user's function failed")
+            raise UserFunctionFailed("the user's function failed")
         return f
     if kind == "string":
         return lambda t, y: "y"
@@ -159,8 +159,16 @@ def _rhs(kind):
     return lambda t, y: -y
 
 
+class UserFunctionFailed(Exception):
+    """Raised by a right-hand side: it must reach the caller unchanged, as in scipy's solve_ivp."""
+
+
 def check_solve_fode(kind, y0, alpha, dt, t_end, method):
-    r = attempt(fracpp.solve_fode, _rhs(kind), (0.0, t_end), y0, alpha, dt, method)
+    try:
+        r = attempt(fracpp.solve_fode, _rhs(kind), (0.0, t_end), y0, alpha, dt, method)
+    except UserFunctionFailed:
+        assert kind == "raises"
+        return
     if r is REFUSED:
         return
     successful_fields_finite(r, ["t", "y"], "solve_fode")

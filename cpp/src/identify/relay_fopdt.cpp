@@ -9,6 +9,7 @@
 #include <string>
 
 
+#include "fracpp/common/brent.hpp"
 #include "fracpp/common/validate.hpp"
 #include "optimize.hpp"
 
@@ -23,45 +24,6 @@ std::string fmt(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
-}
-
-// Brent's root finder on [a, b] with f(a) f(b) < 0 (Brent 1973, ch. 4).
-double brent_root(const std::function<double(double)>& f, double a, double b, double tol) {
-  double fa = f(a), fb = f(b), c = a, fc = fa, d = b - a, e = d;
-  for (int it = 0; it < 200; ++it) {
-    if ((fb > 0) == (fc > 0)) c = a, fc = fa, d = e = b - a;
-    if (std::abs(fc) < std::abs(fb)) a = b, b = c, c = a, fa = fb, fb = fc, fc = fa;
-    const double tol1 = 2.0 * 1e-16 * std::abs(b) + 0.5 * tol, m = 0.5 * (c - b);
-    if (std::abs(m) <= tol1 || fb == 0.0) return b;
-    if (std::abs(e) >= tol1 && std::abs(fa) > std::abs(fb)) {
-      double p, q, r, s = fb / fa;
-      if (a == c) {
-        p = 2.0 * m * s;
-        q = 1.0 - s;
-      } else {
-        q = fa / fc;
-        r = fb / fc;
-        p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
-        q = (q - 1.0) * (r - 1.0) * (s - 1.0);
-      }
-      if (p > 0) q = -q; else p = -p;
-      if (2.0 * p < std::min(3.0 * m * q - std::abs(tol1 * q), std::abs(e * q))) {
-        e = d;
-        d = p / q;
-      } else {
-        d = m;
-        e = m;
-      }
-    } else {
-      d = m;
-      e = m;
-    }
-    a = b;
-    fa = fb;
-    b += std::abs(d) > tol1 ? d : (m > 0 ? tol1 : -tol1);
-    fb = f(b);
-  }
-  return b;
 }
 
 // Golden-section minimisation on [a, b].
@@ -181,11 +143,11 @@ FopdtEstimate fopdt_from_points(double K, const std::vector<FrequencyPoint>& poi
     if (pts.size() == 2) {
       auto f = [&](double a) { const Eigen::VectorXd v = log_ts(a); return v(0) - v(1); };
       for (int i = 0; i < n_grid; ++i) val[static_cast<std::size_t>(i)] = f(grid[static_cast<std::size_t>(i)]);
-      for (int i = 0; i + 1 < n_grid; ++i) {
-        const double a = val[static_cast<std::size_t>(i)], b = val[static_cast<std::size_t>(i + 1)];
-        if (a == 0.0) candidates.push_back(grid[static_cast<std::size_t>(i)]);
-        else if ((a < 0.0) != (b < 0.0) && b != 0.0)
-          candidates.push_back(brent_root(f, grid[static_cast<std::size_t>(i)], grid[static_cast<std::size_t>(i + 1)], 1e-13));
+      for (std::size_t i = 0; i + 1 < grid.size(); ++i) {
+        const double fa = val[i], fb = val[i + 1];
+        if (fa == 0.0) candidates.push_back(grid[i]);
+        else if ((fa < 0.0) != (fb < 0.0) && fb != 0.0)
+          candidates.push_back(detail::brent_root(f, grid[i], grid[i + 1], fa, fb, 1e-13));
       }
     } else {
       auto v = [&](double a) {

@@ -38,37 +38,25 @@ class CliError(Exception):
     """An operational error: printed as one line on stderr, exit code 1."""
 
 
-def _positive(text):
-    """argparse type: a finite number > 0."""
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
-    return v
+def _number(bound, accept):
+    """An argparse type: a finite float for which ``accept(v)`` holds, ``bound`` naming the rule."""
+    rule = f"a finite number {bound}".rstrip()
+
+    def parse(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+        if not (math.isfinite(v) and accept(v)):
+            raise argparse.ArgumentTypeError(f"must be {rule}, got {text!r}")
+        return v
+
+    return parse
 
 
-def _nonnegative(text):
-    """argparse type: a finite number >= 0."""
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not (math.isfinite(v) and v >= 0):
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
-    return v
-
-
-def _finite(text):
-    """argparse type: a finite number."""
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
-    return v
+_positive = _number("> 0", lambda v: v > 0)
+_nonnegative = _number(">= 0", lambda v: v >= 0)
+_finite = _number("", lambda v: True)
 
 
 def _count(text):

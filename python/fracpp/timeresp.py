@@ -219,16 +219,19 @@ def _default_timepts(sys, is_step=True, num=None):
     return np.linspace(0.0, t_end, n)
 
 
+def _alias(value, name, other, other_name):
+    """``value``, or ``other`` given under another name for it (python-control's); not both."""
+    if other is None:
+        return value
+    if value is not None:
+        raise ValueError(f"give {name} or {other_name}, not both")
+    return other
+
+
 def _times(sys, timepts, T, timepts_num, T_num, is_step):
     """timepts (or python-control's T), a scalar final time or None (the default rule)."""
-    if T is not None:
-        if timepts is not None:
-            raise ValueError("give timepts or T (its python-control name), not both")
-        timepts = T
-    if T_num is not None:
-        if timepts_num is not None:
-            raise ValueError("give timepts_num or T_num, not both")
-        timepts_num = T_num
+    timepts = _alias(timepts, "timepts", T, "T")
+    timepts_num = _alias(timepts_num, "timepts_num", T_num, "T_num")
     if timepts is None:
         return _default_timepts(sys, is_step, timepts_num)
     if np.ndim(timepts) == 0 and timepts_num is not None:
@@ -508,7 +511,8 @@ def step_response(sys, timepts=None, method="auto", nodes=0, tol=1e-8, *, T=None
     >>> t, y = fracpp.step_response(G, np.arange(0, 10.001, 0.05))
     >>> r = fracpp.step_response(control.tf([1], [1, 2, 1]))    # time vector as python-control
     """
-    sys = _select(_system(sys), _alias(input, input_indices, "input"), _alias(output, output_indices, "output"))
+    sys = _select(_system(sys), _alias(input, "input", input_indices, "input_indices"),
+                  _alias(output, "output", output_indices, "output_indices"))
     _zero_initial_state(initial_state, X0)
     t = _times(sys, timepts, T, timepts_num, T_num, True)
     nodes, tol = _quadrature(nodes, tol)
@@ -517,14 +521,6 @@ def step_response(sys, timepts=None, method="auto", nodes=0, tol=1e-8, *, T=None
     else:
         r = _response(sys, t, "step", response_method(method), nodes, tol)
     return _squeezed(r, squeeze)
-
-
-def _alias(value, alias, name):
-    if alias is not None:
-        if value is not None:
-            raise ValueError(f"give {name} or {name}_indices, not both")
-        return alias
-    return value
 
 
 def impulse_response(sys, timepts=None, method="auto", nodes=0, tol=1e-8, *, T=None, input=None, output=None,
@@ -544,7 +540,8 @@ def impulse_response(sys, timepts=None, method="auto", nodes=0, tol=1e-8, *, T=N
     (noutputs, ninputs) array for MIMO) and named in ``message``. Integrating the samples
     therefore gives the step response minus D.
     """
-    sys = _select(_system(sys), _alias(input, input_indices, "input"), _alias(output, output_indices, "output"))
+    sys = _select(_system(sys), _alias(input, "input", input_indices, "input_indices"),
+                  _alias(output, "output", output_indices, "output_indices"))
     _zero_initial_state(initial_state, X0)
     t = _times(sys, timepts, T, timepts_num, T_num, False)
     nodes, tol = _quadrature(nodes, tol)
@@ -596,14 +593,8 @@ def forced_response(sys, timepts=None, inputs=None, method="auto", nodes=0, tol=
     TimeResponse
         outputs (ntimes,) for SISO, (noutputs, ntimes) for MIMO; inputs as given.
     """
-    if T is not None:
-        if timepts is not None:
-            raise ValueError("give timepts or T (its python-control name), not both")
-        timepts = T
-    if U is not None:
-        if inputs is not None:
-            raise ValueError("give inputs or U (its python-control name), not both")
-        inputs = U
+    timepts = _alias(timepts, "timepts", T, "T")
+    inputs = _alias(inputs, "inputs", U, "U")
     if timepts is None or inputs is None:
         raise ValueError("forced_response needs timepts and inputs")
     sys = _system(sys)

@@ -8,6 +8,7 @@ import pytest
 
 import fracpp
 from fracpp import identify
+from sigint import interrupted_after
 
 PELTIER = dict(K=0.1584, T=15.79, alpha=0.8, L=0.86)
 
@@ -229,3 +230,18 @@ def test_fit_refuses_times_whose_steps_overflow():
     t[27], t[29] = 1.7976931345174884e308, 1e300
     with pytest.raises(ValueError, match="increasing and uniformly spaced"):
         identify.fit_fopdt(t, np.zeros(30))
+
+
+# NLopt swallows exceptions thrown from its objective; the adapter stops the run and rethrows
+# the interrupt. Each run below would take hours: 10^7 evaluations (or 10^6 PSO iterations) of
+# a 20000-sample fit with no tolerance to stop at.
+@pytest.mark.parametrize("optimizer,options", [("GN_CRS2_LM", {"max_evaluations": 10**7, "xtol_rel": 1e-15}),
+                                               ("pso", {"pso_options": {"iterations": 10**6}})])
+def test_ctrl_c_interrupts_a_long_fit(optimizer, options):
+    rng = np.random.default_rng(5)
+    t = np.arange(20000) * 0.01
+    u = rng.standard_normal(t.size)
+    y = rng.standard_normal(t.size)
+    call = lambda: identify.fit_model("fopdt", t, y, u=u, method="joint", optimizer=optimizer,  # noqa: E731
+                                      **options)
+    assert interrupted_after(0.3, call) < 5.0

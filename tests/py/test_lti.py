@@ -1,10 +1,5 @@
 """Python API of fracpp.lti: construction, algebra, frequency response and margins against
 python-control in the integer-order limit, stability checks, plots render, ValueErrors."""
-import os
-import signal
-import threading
-import time
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -17,6 +12,7 @@ import pytest  # noqa: E402
 
 import fracpp  # noqa: E402
 import fracpp.plot  # noqa: E402
+from sigint import interrupted_after  # noqa: E402
 
 RNG = np.random.default_rng(3)
 POINTS = RNG.uniform(-2, 3, 15) + 1j * RNG.uniform(-3, 3, 15)
@@ -377,20 +373,6 @@ def test_evaluation_and_frequency_response_survive_overflowing_terms():
         np.testing.assert_allclose(np.exp(1j * phase), ref(1j * w) / np.abs(ref(1j * w)), atol=1e-12)
         np.testing.assert_allclose(g(s), ref(s), rtol=1e-12)
         np.testing.assert_allclose(g(1j * w), ref(1j * w), rtol=1e-12)
-
-
-def interrupted_after(seconds, call):
-    """Runs call() with a SIGINT sent to this process after `seconds`; returns the elapsed time
-    if call() raised KeyboardInterrupt (fails otherwise)."""
-    timer = threading.Timer(seconds, os.kill, (os.getpid(), signal.SIGINT))
-    t0 = time.perf_counter()
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            call()
-    finally:
-        timer.cancel()
-    return time.perf_counter() - t0
 
 
 def test_ctrl_c_interrupts_a_long_step_response():

@@ -5,6 +5,8 @@
 
 #include <nlopt.hpp>
 
+#include "fracpp/common/interrupt.hpp"
+
 namespace fracpp::identify {
 
 bool is_global(const std::string& name) { return name == "pso" || name.rfind("G", 0) == 0; }
@@ -20,10 +22,23 @@ NloptOutcome nlopt_minimize(const std::function<double(const double*)>& f, std::
   nlopt::opt o(s.algorithm.c_str(), d);
   o.set_lower_bounds(lower);
   o.set_upper_bounds(upper);
-  auto objective = [](unsigned, const double* z, double*, void* data) -> double {
-    return (*static_cast<const std::function<double(const double*)>*>(data))(z);
+  // NLopt swallows exceptions thrown by the objective (nlopt.hpp maps them to a failure code),
+  // so an interrupt is noted here, stops the run as nlopt::forced_stop and is rethrown below.
+  struct Objective {
+    const std::function<double(const double*)>* f;
+    bool interrupted = false;
+  } data{&f};
+  auto objective = [](unsigned, const double* z, double*, void* p) -> double {
+    auto* d = static_cast<Objective*>(p);
+    try {
+      check_interrupt();
+    } catch (const Interrupted&) {
+      d->interrupted = true;
+      throw nlopt::forced_stop();
+    }
+    return (*d->f)(z);
   };
-  o.set_min_objective(objective, const_cast<std::function<double(const double*)>*>(&f));
+  o.set_min_objective(objective, &data);
   o.set_maxeval(s.max_evaluations);
   o.set_xtol_rel(s.xtol_rel);
   o.set_ftol_rel(s.ftol_rel);
@@ -41,6 +56,7 @@ NloptOutcome nlopt_minimize(const std::function<double(const double*)>& f, std::
   } catch (const std::exception& e) {
     out.error = e.what();
   }
+  if (data.interrupted) throw Interrupted();
   out.x = std::move(x0);
   return out;
 }

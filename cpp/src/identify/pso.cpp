@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "fracpp/common/interrupt.hpp"
 #include "fracpp/common/validate.hpp"
 
 namespace fracpp::identify {
@@ -93,6 +94,7 @@ PsoResult levy_pso(const CostFunction& cost, const Eigen::Ref<const Eigen::Vecto
   double last_best = res.cost;
   int since = 0;
   for (int it = 0; it < options.iterations; ++it) {
+    check_interrupt();
     res.iterations = it + 1;
     for (int k = 0; k < np; ++k) {
       for (Eigen::Index i = 0; i < d; ++i) {

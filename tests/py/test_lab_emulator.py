@@ -68,21 +68,16 @@ def test_context_manager_zeroes_and_disarms_the_device(emulator, exc):
     assert not emu.armed
 
 
-def test_interlock_trip_is_a_typed_fault_with_the_data_on_disk(emulator, tmp_path):
-    emu, path = emulator
-    emu.stop()
-    emu2 = lab.PeltierEmulator(speed=SPEED, seed=3, noise=False,
-                               faults={"over_temperature_at_s": 4.0})
-    path = emu2.start()
-    try:
-        with pytest.raises(lab.PeltierFaultError) as info:
-            with lab.connect(path, speed=SPEED, boot_wait=0.2, clock_check=0) as board:
-                lab.step_test(board, input=0, amplitude=60, duration=30.0, period=0.25, pre=1.0,
-                              out=tmp_path)
-        assert info.value.fault_bits & OVER_TEMPERATURE
-        assert emu2.fault_bits & OVER_TEMPERATURE and tuple(emu2.applied) == (0, 0)
-    finally:
-        emu2.stop()
+def test_interlock_trip_is_a_typed_fault_with_the_data_on_disk(tmp_path):
+    # Lockstep (see test_step_test_through_the_protocol): the samples up to the trip are exact.
+    with pytest.raises(lab.PeltierFaultError) as info:
+        with lab.connect("emulator", speed=SPEED, in_process=True, seed=3, noise=False, lockstep=True,
+                         faults={"over_temperature_at_s": 4.0}) as board:
+            emu2 = board.emulator.emulator
+            lab.step_test(board, input=0, amplitude=60, duration=30.0, period=0.25, pre=1.0,
+                          out=tmp_path)
+    assert info.value.fault_bits & OVER_TEMPERATURE
+    assert emu2.fault_bits & OVER_TEMPERATURE and tuple(emu2.applied) == (0, 0)
     (csv,) = tmp_path.glob("step_u1-*.csv")
     meta, cols = lab.load_run(csv)
     assert meta["firmware"] == "1.0.0" and meta["experiment"]["amplitude"] == 60
@@ -93,9 +88,10 @@ def test_interlock_trip_is_a_typed_fault_with_the_data_on_disk(emulator, tmp_pat
     assert np.all(np.diff(cols["device_time_ms"]) > 0)
 
 
-def test_step_test_through_the_protocol(emulator, tmp_path):
-    emu, path = emulator
-    with lab.connect(path, speed=SPEED, boot_wait=0.2, clock_check=0) as board:
+def test_step_test_through_the_protocol(tmp_path):
+    # Lockstep: the same pseudo-terminal and protocol, with the device clock driven by the host,
+    # so that a loaded machine cannot skip ticks (a real-time run lost 2 of 88 samples at load 3).
+    with lab.connect("emulator", speed=SPEED, in_process=True, seed=3, noise=False, lockstep=True) as board:
         r = lab.step_test(board, input=0, amplitude=100, duration=20.0, period=0.25, pre=2.0,
                           out=tmp_path)
     assert r.success, r.message

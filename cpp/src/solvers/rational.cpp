@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
@@ -212,8 +213,11 @@ void run_cvode(RationalSimulation& out, Eigen::Index n, CVRhsFn rhs, CVLsJacFn j
       const int flag = CVode(cv.mem, t(k), cv.y, &tret, CV_NORMAL);
       if (flag < 0) {
         out.success = false;
+        char* name = CVodeGetReturnFlagName(flag);  // malloc'd by SUNDIALS: the caller frees it
+        const std::string flag_name = name ? name : "flag " + std::to_string(flag);
+        std::free(name);
         out.message = std::string("CVODE failed at t = ") + detail::format_double(tret) + " (output " +
-                      std::to_string(k) + "): " + CVodeGetReturnFlagName(flag) +
+                      std::to_string(k) + "): " + flag_name +
                       (cvode_error.empty() ? "" : " (" + cvode_error + ")");
         break;
       }

@@ -142,33 +142,16 @@ class TimeResponse:
         full = self._full(a)
         return np.squeeze(full) if self.squeeze else full
 
-    @property
-    def outputs(self):
-        return self._view(self._y)
+    def _viewed(attr):
+        """A property showing the stored array ``attr`` through ``squeeze`` (settable as stored)."""
+        return property(lambda self: self._view(getattr(self, attr)),
+                        lambda self, value: setattr(self, attr, value))
 
-    @outputs.setter
-    def outputs(self, value):
-        self._y = value
-
-    @property
-    def inputs(self):
-        return self._view(self._u)
-
-    @inputs.setter
-    def inputs(self, value):
-        self._u = value
-
-    @property
-    def states(self):
-        return self._view(self._x)
-
-    @states.setter
-    def states(self, value):
-        self._x = value
-
-    @property
-    def error_estimate(self):
-        return self._view(self._e)
+    outputs = _viewed("_y")
+    inputs = _viewed("_u")
+    states = _viewed("_x")
+    error_estimate = property(lambda self: self._view(self._e))
+    del _viewed
 
     noutputs = property(lambda self: 0 if self._y is None else self._full(self._y).shape[0])
     ninputs = property(lambda self: 0 if self._u is None else self._full(self._u).shape[0])

@@ -120,7 +120,7 @@ bench: setup $(CPP_BUILD)/.built $(SAN_BUILD)/.fuzzers
 	$(CMAKE) -S . -B $(CPP_BUILD) -DFRACPP_BUILD_BENCH=ON > /dev/null
 	$(CMAKE) --build $(CPP_BUILD) -j $(JOBS) --target fracpp_bench
 	$(CPP_BUILD)/bench/cpp/fracpp_bench
-	$(VPY) -m pip install -q pymittagleffler differint pycaputo
+	$(VPY) -m pip install -q pymittagleffler differint pycaputo "osqp>=1.0" "do-mpc>=5.0"
 	FUZZ_SECONDS=$(FUZZ_SECONDS) $(VPY) bench/run_all.py
 
 clean:

@@ -26,4 +26,6 @@ void bind_control_loop(pybind11::module_& m);
 void bind_control_tuning(pybind11::module_& m);
 void bind_control_rules(pybind11::module_& m);
 void bind_control_mimo(pybind11::module_& m);
+void bind_control_mpc_model(pybind11::module_& m);
+void bind_control_mpc(pybind11::module_& m);
 }  // namespace fracpp::bindings

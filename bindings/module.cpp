@@ -37,4 +37,6 @@ PYBIND11_MODULE(_core, m) {
   fracpp::bindings::bind_control_tuning(m);
   fracpp::bindings::bind_control_rules(m);
   fracpp::bindings::bind_control_mimo(m);
+  fracpp::bindings::bind_control_mpc_model(m);
+  fracpp::bindings::bind_control_mpc(m);
 }

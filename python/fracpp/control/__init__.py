@@ -5,7 +5,7 @@ analysis of closed loops with delay (dissertation chapter 4).
 >>> C = fracpp.control.fopi(1.2, 0.8, 0.7)       # 1.2 + 0.8 / s^0.7
 >>> L = C * fracpp.tf("12.8 exp(-s)/(16.7 s^0.5 + 1)")
 """
-from . import pid, block, loop, tuning, rules, robustness, decentralized
+from . import pid, block, loop, tuning, rules, robustness, decentralized, mpc_model, mpc
 from .pid import *  # noqa: F401,F403
 from .block import *  # noqa: F401,F403
 from .loop import *  # noqa: F401,F403
@@ -13,6 +13,8 @@ from .tuning import *  # noqa: F401,F403
 from .rules import *  # noqa: F401,F403
 from .robustness import *  # noqa: F401,F403
 from .decentralized import *  # noqa: F401,F403
+from .mpc_model import *  # noqa: F401,F403
+from .mpc import *  # noqa: F401,F403
 
 __all__ = (pid.__all__ + block.__all__ + loop.__all__ + tuning.__all__ + rules.__all__
-           + robustness.__all__ + decentralized.__all__)
+           + robustness.__all__ + decentralized.__all__ + mpc_model.__all__ + mpc.__all__)

@@ -1,0 +1,9 @@
+#include "bind.hpp"
+
+namespace py = pybind11;
+
+namespace fracpp::bindings {
+
+void bind_control_mpc_model(py::module_& m) { (void)m; }
+
+}  // namespace fracpp::bindings

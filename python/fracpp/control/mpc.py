@@ -1,0 +1,3 @@
+"""Fractional-order model predictive control (dissertation sec. 4.3)."""
+
+__all__: list = []

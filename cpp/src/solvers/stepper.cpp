@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "fracpp/calculus/weights.hpp"
 #include "fracpp/common/validate.hpp"
@@ -124,6 +125,60 @@ const KernelSoe& FractionalStepper::kernel(Eigen::Index state) const {
   }
   if (state < 0 || state >= ns_) throw std::invalid_argument("state index out of range");
   return kernels_[static_cast<std::size_t>(state)].soe;
+}
+
+StepperRecurrence FractionalStepper::linear_recurrence() const {
+  if (options_.memory != StepperMemory::bounded) {
+    throw std::invalid_argument("linear_recurrence() needs memory = bounded");
+  }
+  if (!linear_) throw std::invalid_argument("linear_recurrence() needs a linear model (LinearFodeModel)");
+  const auto& lin = static_cast<const LinearFodeModel&>(*model_);
+  const Eigen::Index w = options_.window;
+  const Eigen::Index ring0 = ns_;
+  auto ring = [&](Eigen::Index lag, Eigen::Index i) { return ring0 + lag * ns_ + i; };
+  Eigen::Index dim = ns_ * (w + 2);
+  std::vector<Eigen::Index> zoff(static_cast<std::size_t>(ns_)), yoff(static_cast<std::size_t>(ns_));
+  for (Eigen::Index i = 0; i < ns_; ++i) {
+    const StateKernel& k = kernels_[static_cast<std::size_t>(i)];
+    zoff[static_cast<std::size_t>(i)] = dim;
+    dim += k.soe.size();
+    yoff[static_cast<std::size_t>(i)] = dim;
+    if (k.power == 1) dim += k.soe.size();
+  }
+  StepperRecurrence rec;
+  rec.n_states = ns_;
+  rec.F.setZero(dim, dim);
+  rec.G.setZero(dim, ni_);
+  // r = R s: the history sum of step n + 1 (after advance_modes), as in step().
+  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(ns_, dim);
+  for (Eigen::Index i = 0; i < ns_; ++i) {
+    const StateKernel& k = kernels_[static_cast<std::size_t>(i)];
+    const Eigen::Index zo = zoff[static_cast<std::size_t>(i)], yo = yoff[static_cast<std::size_t>(i)];
+    for (Eigen::Index j = 0; j < k.soe.size(); ++j) {
+      // z <- e z + p f_old + q f_new over the interval [t_(n-w), t_(n+1-w)].
+      rec.F(zo + j, zo + j) = k.e(j);
+      rec.F(zo + j, ring(w, i)) = k.p(j);
+      rec.F(zo + j, ring(w - 1, i)) = k.q(j);
+      if (k.power == 1) {
+        rec.F(yo + j, yo + j) = k.e(j);
+        rec.F(yo + j, zo + j) = k.e(j) * dt_;
+        rec.F(yo + j, ring(w, i)) = k.p2(j);
+        rec.F(yo + j, ring(w - 1, i)) = k.q2(j);
+        r.row(i) += k.wy(j) * rec.F.row(yo + j);
+      }
+      r.row(i) += k.wz(j) * rec.F.row(zo + j);
+    }
+    r(i, ring(w - 1, i)) += we_(i, w);
+    for (Eigen::Index j = 1; j < w; ++j) r(i, ring(j - 1, i)) += wb_(i, j);
+  }
+  rec.F.topRows(ns_) = m_inv_ * r;
+  rec.G.topRows(ns_) = g_;
+  rec.F.middleRows(ring0, ns_) = lin.A() * rec.F.topRows(ns_);
+  rec.G.middleRows(ring0, ns_) = lin.A() * g_ + lin.B();
+  for (Eigen::Index lag = 1; lag <= w; ++lag) {
+    for (Eigen::Index i = 0; i < ns_; ++i) rec.F(ring(lag, i), ring(lag - 1, i)) = 1.0;
+  }
+  return rec;
 }
 
 std::size_t FractionalStepper::memory_bytes() const {

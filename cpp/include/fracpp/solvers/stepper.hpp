@@ -43,6 +43,20 @@ struct StepperOptions {
   double newton_tol = 1e-12;
 };
 
+/// One bounded-memory step of a linear model as a linear map, exported by
+/// FractionalStepper::linear_recurrence(): s(n+1) = F s(n) + G u(n+1), with the stepper's whole
+/// state after step n stacked as
+///   s = [x_n; f_n; f_(n-1); ...; f_(n-window); z modes of state 0, y modes of state 0 (power 1
+///        only), ..., of state n_states - 1]
+/// (f_j = A x_j + B u_j, the samples of the product-integration window; the modes of soe.hpp).
+/// The modes are advanced at every step, so the map is time-invariant: from s = 0 it reproduces a
+/// stepper started at rest whose first input sample is 0 (then f_0 = 0 and the stepper's start-up
+/// branches add nothing), to rounding.
+struct StepperRecurrence {
+  Eigen::MatrixXd F, G;
+  Eigen::Index n_states = 0;  ///< the model's states: rows 0..n_states-1 of s are x_n
+};
+
 /// Fixed-step real-time integrator of D^alpha_i x_i = f_i(t, x, u), y = g(t, x, u).
 /// The k-th call to step() (k = 0, 1, ...) takes u(t_k), t_k = k dt, and returns y(t_k); the
 /// first call returns the output at the initial state. Linear models (FodeModel::is_linear())
@@ -88,6 +102,10 @@ class FractionalStepper {
   const KernelSoe& kernel(Eigen::Index state) const;
   /// Bytes of per-step state kept (history samples and modes); constant for bounded memory.
   std::size_t memory_bytes() const;
+  /// The step of a linear model (LinearFodeModel) with bounded memory as a linear map (see
+  /// StepperRecurrence); the same weights, modes and implicit solve that step() uses. Throws
+  /// std::invalid_argument for full memory or a nonlinear model.
+  StepperRecurrence linear_recurrence() const;
   bool failed() const { return failed_; }
   const std::string& message() const { return message_; }
 

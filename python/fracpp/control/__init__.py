@@ -14,7 +14,9 @@ from .rules import *  # noqa: F401,F403
 from .robustness import *  # noqa: F401,F403
 from .decentralized import *  # noqa: F401,F403
 from .mpc_model import *  # noqa: F401,F403
+# The function mpc_model (star-imported above) replaces the module's name in this namespace.
+from .mpc_model import __all__ as _mpc_model_all
 from .mpc import *  # noqa: F401,F403
 
 __all__ = (pid.__all__ + block.__all__ + loop.__all__ + tuning.__all__ + rules.__all__
-           + robustness.__all__ + decentralized.__all__ + mpc_model.__all__ + mpc.__all__)
+           + robustness.__all__ + decentralized.__all__ + _mpc_model_all + mpc.__all__)

@@ -103,7 +103,9 @@ TEST(MpcModelFromFode, EqualsBoundedStepperToRounding) {
     const Eigen::MatrixXd y = simulate_mpc_model(m, u);
     EXPECT_LT((y - y_ref).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + y_ref.cwiseAbs().maxCoeff()))
         << "substeps " << substeps;
-    EXPECT_EQ(m.n_states(), 3 * (o.window + 2) + s.n_modes());
+    Eigen::Index modes = 0;  // z modes, and y modes too for an order above 1
+    for (Eigen::Index i = 0; i < 3; ++i) modes += s.kernel(i).size() * (s.kernel(i).power == 1 ? 2 : 1);
+    EXPECT_EQ(m.n_states(), 3 * (o.window + 2) + modes);
     EXPECT_EQ(m.input_map, MpcInputMap::linear);
   }
 }
@@ -140,7 +142,9 @@ TEST(MpcModelFromFode, FullMemoryStepperWithinKernelTolerance) {
     const double bound = kernel_bound(model, o.tol, static_cast<double>(n) * ts, xmax, 1.0);
     EXPECT_LT(err, bound) << "N = " << n;
     // The compression matters at all: the predictor is not the full-memory run to rounding.
-    if (n == 2000) EXPECT_GT(err, 1e-13);
+    if (n == 2000) {
+      EXPECT_GT(err, 1e-13);
+    }
     std::printf("kernel predictor vs full memory, N = %ld: max error %.3g (bound %.3g)\n", static_cast<long>(n), err,
                 bound);
   }
@@ -178,9 +182,11 @@ TEST(MpcModelFromTfMatrix, Eq513KernelMatchesFullMemoryStepper) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::printf("eq. 5.13 kernel model at Ts = 0.2: %ld states, built in %.2f ms\n", static_cast<long>(m.n_states()), ms);
   const Eigen::MatrixXd u = 255.0 * random_held_inputs(2, 2000, 5u);
-  FractionalStepper full(std::make_shared<LinearFodeModel>(ref), 0.2, stepper_options(o.predictor, StepperMemory::full));
+  const int sub = o.predictor.substeps;
+  FractionalStepper full(std::make_shared<LinearFodeModel>(ref), 0.2 / sub,
+                         stepper_options(o.predictor, StepperMemory::full));
   double xmax = 0.0;
-  const Eigen::MatrixXd y_ref = stepper_on_held(full, u, 1, &xmax);
+  const Eigen::MatrixXd y_ref = stepper_on_held(full, u, sub, &xmax);
   const Eigen::MatrixXd y = simulate_mpc_model(m, u);
   const double err = (y - y_ref).cwiseAbs().maxCoeff(), bound = kernel_bound(ref, o.predictor.tol, 2000 * 0.2, xmax, 255.0);
   EXPECT_LT(err, bound);
@@ -189,8 +195,9 @@ TEST(MpcModelFromTfMatrix, Eq513KernelMatchesFullMemoryStepper) {
   for (int j = 0; j < 2; ++j) {
     Eigen::MatrixXd step = Eigen::MatrixXd::Zero(2, 40);
     step.row(j).setOnes();
-    FractionalStepper s(std::make_shared<LinearFodeModel>(ref), 0.2, stepper_options(o.predictor, StepperMemory::bounded));
-    const Eigen::MatrixXd ys = simulate_mpc_model(m, step), ys_ref = stepper_on_held(s, step, 1);
+    FractionalStepper s(std::make_shared<LinearFodeModel>(ref), 0.2 / sub,
+                        stepper_options(o.predictor, StepperMemory::bounded));
+    const Eigen::MatrixXd ys = simulate_mpc_model(m, step), ys_ref = stepper_on_held(s, step, sub);
     EXPECT_LT((ys - ys_ref).cwiseAbs().maxCoeff(), 1e-14 * ys_ref.cwiseAbs().maxCoeff()) << "input " << j;
   }
 }
@@ -245,11 +252,13 @@ TEST(MpcModelSwitched, EqualsTheTwoModelsOnMaxAndMin) {
   const Eigen::MatrixXd u = 255.0 * random_held_inputs(2, 300, 9u);
   const double kc[2][2] = {{-0.018, -0.008}, {-0.008, -0.019}}, tc[2][2] = {{6.73, 6.91}, {6.86, 6.68}};
   const double kh[2][2] = {{-0.158, -0.035}, {-0.037, -0.16}}, th[2][2] = {{15.7, 15.9}, {15.8, 16.0}};
-  FractionalStepper cool(std::make_shared<LinearFodeModel>(element_model(kc, tc, 0.9)), 0.2,
+  const int sub = o.predictor.substeps;
+  FractionalStepper cool(std::make_shared<LinearFodeModel>(element_model(kc, tc, 0.9)), 0.2 / sub,
                          stepper_options(o.predictor, StepperMemory::bounded));
-  FractionalStepper heat(std::make_shared<LinearFodeModel>(element_model(kh, th, 0.8)), 0.2,
+  FractionalStepper heat(std::make_shared<LinearFodeModel>(element_model(kh, th, 0.8)), 0.2 / sub,
                          stepper_options(o.predictor, StepperMemory::bounded));
-  const Eigen::MatrixXd y_ref = stepper_on_held(cool, u.cwiseMax(0.0), 1) + stepper_on_held(heat, u.cwiseMin(0.0), 1);
+  const Eigen::MatrixXd y_ref =
+      stepper_on_held(cool, u.cwiseMax(0.0), sub) + stepper_on_held(heat, u.cwiseMin(0.0), sub);
   EXPECT_LT((simulate_mpc_model(sw, u) - y_ref).cwiseAbs().maxCoeff(), 1e-12 * y_ref.cwiseAbs().maxCoeff());
 }
 

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AntiWindup', 'BlockRealization', 'COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'CostResponse', 'DecentralizedDesign', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DiscreteTf', 'ElementFilter', 'FeedbackLoop', 'FirFilter', 'FirstSheetRoots', 'FoPid', 'FoPidBlock', 'FoPidBlockOptions', 'FoPidBlockStatus', 'FoPidForm', 'FoRoots', 'FodeResult', 'Fopdt', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'FrequencySpecs', 'IntegerFopdt', 'InvariantPhaseMarginDesign', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'LoopCost', 'LoopResponse', 'LoopSignal', 'LoopSimulation', 'LoopStability', 'LoopTransfer', 'MimoFeedbackLoop', 'MimoLoopResponse', 'MultitermResult', 'NonlinearGains', 'OptimalTuning', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeakGain', 'PeltierClient', 'PeltierCrcError', 'PeltierDiagnostics', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizationReport', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'RuleTuning', 'SosFilter', 'SpecCheck', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'StepMetrics', 'TfMatrix', 'TimeResponse', 'TuningResult', 'Zpk', 'aic', 'amigo', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'cost_time_grid', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'encode_frame', 'evaluate_loop_cost', 'evaluate_specs', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fmigo', 'fopdt', 'fopdt_from_fotf', 'fopdt_from_points', 'fopdt_response', 'fopid', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'integer_fopdt', 'invariant_phase_margin_design', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'nlopt_version', 'optimize_fopid', 'order_indices', 'oustaloup', 'parameter_names', 'pd_power', 'physical_violation', 'pi_power', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simc', 'simplified_decoupler', 'simulate_loop', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_metrics', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tune_decentralized', 'tune_fopi', 'tune_fopi_from_relay', 'tune_fopid', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
+__all__: list[str] = ['AntiWindup', 'BlockRealization', 'COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'CostResponse', 'DecentralizedDesign', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DiscreteTf', 'ElementFilter', 'FeedbackLoop', 'FirFilter', 'FirstSheetRoots', 'FoPid', 'FoPidBlock', 'FoPidBlockOptions', 'FoPidBlockStatus', 'FoPidForm', 'FoRoots', 'FodeResult', 'Fopdt', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'FrequencySpecs', 'IntegerFopdt', 'InvariantPhaseMarginDesign', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'LoopCost', 'LoopResponse', 'LoopSignal', 'LoopSimulation', 'LoopStability', 'LoopTransfer', 'MimoFeedbackLoop', 'MimoLoopResponse', 'MpcModel', 'MultitermResult', 'NonlinearGains', 'OptimalTuning', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeakGain', 'PeltierClient', 'PeltierCrcError', 'PeltierDiagnostics', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizationReport', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'RuleTuning', 'SosFilter', 'SpecCheck', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'StepMetrics', 'TfMatrix', 'TimeResponse', 'TuningResult', 'Zpk', 'aic', 'amigo', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'cost_time_grid', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'encode_frame', 'evaluate_loop_cost', 'evaluate_specs', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fmigo', 'fopdt', 'fopdt_from_fotf', 'fopdt_from_points', 'fopdt_response', 'fopid', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'integer_fopdt', 'invariant_phase_margin_design', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'mpc_model_from_fode', 'mpc_model_from_fotf', 'mpc_model_from_state_space', 'mpc_model_from_tf_matrix', 'mpc_model_switched', 'nlopt_version', 'optimize_fopid', 'order_indices', 'oustaloup', 'parameter_names', 'pd_power', 'physical_violation', 'pi_power', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simc', 'simplified_decoupler', 'simulate_loop', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_metrics', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tune_decentralized', 'tune_fopi', 'tune_fopi_from_relay', 'tune_fopid', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
 class PeltierError(RuntimeError):
     """
     Base of the Peltier host errors (link, protocol, device).
@@ -2662,6 +2662,46 @@ class DecentralizedDesign:
     @property
     def success(self) -> bool:
         ...
+class MpcModel:
+    """
+    Discrete prediction model of the MPC (private; use fracpp.control.MpcModel).
+    """
+    def __init__(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], D: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], Ts: typing.SupportsFloat | typing.SupportsIndex, input_map: str = 'linear', description: str = '') -> None:
+        ...
+    def simulate(self, u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Outputs (n_outputs x N) for inputs u (n_inputs x N).
+        """
+    @property
+    def A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def C(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def D(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Ts(self) -> float:
+        ...
+    @property
+    def description(self) -> str:
+        ...
+    @property
+    def input_map(self) -> str:
+        ...
+    @property
+    def n_inputs(self) -> int:
+        ...
+    @property
+    def n_outputs(self) -> int:
+        ...
+    @property
+    def n_states(self) -> int:
+        ...
 def _fode_grid(t0: typing.SupportsFloat | typing.SupportsIndex, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     ...
 def _linear_fode_exact(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], D: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], alpha: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> LinearFodeResult:
@@ -2851,6 +2891,16 @@ def mittag_leffler_real(z: typing.Annotated[numpy.typing.ArrayLike, numpy.float6
 def model_response(structure: str, params: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], dt: typing.SupportsFloat | typing.SupportsIndex, n_samples: typing.SupportsInt | typing.SupportsIndex, u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     ...
 def model_step_response(structure: str, params: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    ...
+def mpc_model_from_fode(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], D: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], alpha: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], Ts: typing.SupportsFloat | typing.SupportsIndex, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-08, window: typing.SupportsInt | typing.SupportsIndex = 8, horizon_steps: typing.SupportsFloat | typing.SupportsIndex = 100000.0, substeps: typing.SupportsInt | typing.SupportsIndex = 4) -> MpcModel:
+    ...
+def mpc_model_from_fotf(G: Fotf, Ts: typing.SupportsFloat | typing.SupportsIndex, method: str = 'kernel', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-08, window: typing.SupportsInt | typing.SupportsIndex = 8, horizon_steps: typing.SupportsFloat | typing.SupportsIndex = 100000.0, substeps: typing.SupportsInt | typing.SupportsIndex = 4, omega_b: typing.SupportsFloat | typing.SupportsIndex = 0.001, omega_h: typing.SupportsFloat | typing.SupportsIndex = 0.0, order: typing.SupportsInt | typing.SupportsIndex = 5) -> MpcModel:
+    ...
+def mpc_model_from_state_space(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], D: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], Ts: typing.SupportsFloat | typing.SupportsIndex, continuous: bool = False) -> MpcModel:
+    ...
+def mpc_model_from_tf_matrix(P: TfMatrix, Ts: typing.SupportsFloat | typing.SupportsIndex, method: str = 'kernel', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-08, window: typing.SupportsInt | typing.SupportsIndex = 8, horizon_steps: typing.SupportsFloat | typing.SupportsIndex = 100000.0, substeps: typing.SupportsInt | typing.SupportsIndex = 4, omega_b: typing.SupportsFloat | typing.SupportsIndex = 0.001, omega_h: typing.SupportsFloat | typing.SupportsIndex = 0.0, order: typing.SupportsInt | typing.SupportsIndex = 5) -> MpcModel:
+    ...
+def mpc_model_switched(positive: TfMatrix, negative: TfMatrix, Ts: typing.SupportsFloat | typing.SupportsIndex, method: str = 'kernel', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-08, window: typing.SupportsInt | typing.SupportsIndex = 8, horizon_steps: typing.SupportsFloat | typing.SupportsIndex = 100000.0, substeps: typing.SupportsInt | typing.SupportsIndex = 4, omega_b: typing.SupportsFloat | typing.SupportsIndex = 0.001, omega_h: typing.SupportsFloat | typing.SupportsIndex = 0.0, order: typing.SupportsInt | typing.SupportsIndex = 5) -> MpcModel:
     ...
 def nlopt_version() -> str:
     """

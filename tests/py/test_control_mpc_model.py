@@ -153,6 +153,21 @@ def test_integer_fopdt_is_exact_zoh(delay):
         np.testing.assert_allclose(y, yc, rtol=0, atol=1e-12)
 
 
+def test_static_delayed_gain_and_fotf_sum_elements():
+    # P = [2 e^{-0.3 s}, 1/(s+1) + 0.5 e^{-0.45 s}/(2 s + 1)]: a delayed static gain and a FotfSum
+    # of differently delayed terms, exact ZOH against the closed forms at Ts = 0.2.
+    g = fracpp.tf("1/(s+1)") + fracpp.tf("0.5*exp(-0.45*s)/(2s+1)")
+    assert isinstance(g, fracpp.FotfSum)
+    P = fracpp.tf_matrix([[fracpp.tf("2*exp(-0.3*s)"), g]])
+    m = mpc_model(P, 0.2, method="integer")
+    t = 0.2 * np.arange(40)
+    y = m.simulate(np.vstack([np.ones(40), np.zeros(40)]))[0]
+    np.testing.assert_allclose(y, np.where(t > 0.3, 2.0, 0.0), rtol=0, atol=1e-12)
+    y = m.simulate(np.vstack([np.zeros(40), np.ones(40)]))[0]
+    ref = (1 - np.exp(-t)) + np.where(t > 0.45, 0.5 * (1 - np.exp(-(t - 0.45) / 2)), 0.0)
+    np.testing.assert_allclose(y, ref, rtol=0, atol=1e-12)
+
+
 def test_state_space_inputs():
     A = np.array([[-1.0, 0.5], [0.0, -2.0]])
     B = np.array([[1.0], [1.0]])
@@ -171,9 +186,10 @@ def test_state_space_inputs():
     fo = fracpp.ss(1.0, A, B, C, D)
     np.testing.assert_allclose(mpc_model(fo, Ts, method="integer").simulate(u)[0], ref, rtol=0, atol=1e-12)
     # The kernel predictor of the same alpha = 1 model converges to the exact ZOH, first order in
-    # Ts / substeps (each switch of the held input is spread over one step).
+    # Ts / substeps: each switch of the held input is spread over one step, about a lag of half a
+    # step, so the error is near max|dy/dt| dt / 2 (dt = Ts / 4: 0.0139 here, measured 0.0136).
     e4, e8 = (np.max(np.abs(mpc_model(fo, Ts, substeps=s).simulate(u)[0] - ref)) for s in (4, 8))
-    assert e4 < 0.02 * np.max(np.abs(ref))
+    assert e4 < 2 * np.max(np.abs(np.diff(ref))) / Ts * (Ts / 4) / 2
     assert e8 < 0.6 * e4
     # MpcModel from matrices.
     direct = MpcModel(sysd.A, sysd.B, sysd.C, sysd.D, Ts, description="by hand")

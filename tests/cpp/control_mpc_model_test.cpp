@@ -319,6 +319,13 @@ void expect_invalid(const std::function<void()>& f, const std::string& word) {
   }
 }
 
+TEST(StepperRecurrence, NeedsBoundedMemory) {
+  StepperOptions full;
+  full.memory = StepperMemory::full;
+  const FractionalStepper s(std::make_shared<LinearFodeModel>(coupled_model()), 0.1, full);
+  expect_invalid([&] { s.linear_recurrence(); }, "bounded");
+}
+
 TEST(MpcModel, BadInputNamesTheParameter) {
   const LinearFodeModel model = coupled_model();
   MpcModelOptions integer;

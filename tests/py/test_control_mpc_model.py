@@ -72,6 +72,14 @@ def test_kernel_step_response_matches_mittag_leffler_on_eq_5_13():
     assert errors[4] < 0.3 * errors[1]
 
 
+def test_pseudo_state_space_kernel_matches_mittag_leffler():
+    # T D^0.9 x = -x + K u as a FoStateSpace: the same closed form as the element.
+    K, T = -0.018, 6.73
+    m = mpc_model(fracpp.ss(0.9, [[-1 / T]], [[K / T]], [[1.0]], [[0.0]]), 0.2)
+    y = m.simulate(np.ones(41))[0]
+    assert np.max(np.abs(y - ml_step(K, T, 0.9, 0.2 * np.arange(41)))) / abs(K) < 5e-3
+
+
 def test_kernel_long_run_matches_mittag_leffler():
     # 2000 samples (400 s): the compressed memory keeps the slow Mittag-Leffler tail.
     m = mpc_model(fracpp.tf("-0.158/(15.7s^0.8+1)"), 0.2)

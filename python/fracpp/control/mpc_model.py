@@ -148,7 +148,7 @@ def mpc_model(sys, Ts=None, method="kernel", *, tol=1e-8, window=8, horizon_step
     tol, window, horizon_steps, substeps
         Kernel predictor: compression tolerance, exact-weight window, the age (in stepper steps of
         ``Ts / substeps``) up to which the compression holds ``tol`` (1e5 by default; the stepper's
-        own default of 1e8 costs ~15 more modes per state), stepper steps per sample (4 by
+        own default of 1e8 costs 13 more modes per state at tol = 1e-8), stepper steps per sample (4 by
         default: the product integration spreads each switch of the held input over one step, an
         error first order in ``Ts / substeps``; for eq. 5.13's element at ``Ts = 0.2`` the step
         response is within 1.7 % of the gain with 1 substep, 0.40 % with 4).

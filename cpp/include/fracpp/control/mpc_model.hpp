@@ -53,7 +53,7 @@ struct MpcPredictorOptions {
   /// The compression is accurate to `tol` for ages up to horizon_steps * dt (stepper steps of
   /// dt = Ts / substeps, as StepperOptions::horizon_steps; >= 10 window). An MPC's prediction
   /// needs Np samples, its state the memory of the run: 1e5 steps (1.4 h at Ts = 0.2 s with the
-  /// default 4 substeps) keeps the memory of a closed-loop run within `tol` with ~15 modes per
+  /// default 4 substeps) keeps the memory of a closed-loop run within `tol` with 13 modes per
   /// state fewer than the stepper's default 1e8; older memory fades slowly instead of being kept.
   double horizon_steps = 1e5;
   /// Stepper steps per sample Ts, in [1, 1000]: the inputs are held over Ts, so each sample is the
@@ -92,8 +92,8 @@ struct MpcModelOptions {
 /// From xi = 0 the prediction equals a bounded FractionalStepper with the same options run from
 /// rest on the held inputs sampled at the end of each step (the stepper's first sample, t = 0, is
 /// the rest value 0, and u(k) is its input at steps kS+1 .. (k+1)S), to rounding; y(k) = C x(kTs) +
-/// D u(k). n_states() = sum over states of (window + 2) + modes. Throws std::invalid_argument
-/// naming the parameter (Ts, options).
+/// D u(k). n_states() = n (window + 2) + the modes (z, and y for orders above 1). Throws
+/// std::invalid_argument naming the parameter (Ts, options).
 MpcModel mpc_model_from_fode(const LinearFodeModel& model, double Ts, const MpcPredictorOptions& options = {});
 
 /// A TfMatrix P (P_ij from input j to output i; each element with its own orders and delay; a
@@ -105,7 +105,9 @@ MpcModel mpc_model_from_fode(const LinearFodeModel& model, double Ts, const MpcP
 /// enters each stepper step as the mean of the delayed held input over that step (the stepper's own
 /// piecewise-linear treatment of a jump then applies, as for an undelayed input). Throws
 /// std::invalid_argument naming the element for an improper element, a non-integer order with
-/// method integer, Ts <= 0.
+/// method integer, Ts <= 0. The state is one block per element term (A block diagonal there; eq.
+/// 5.13 at Ts = 0.2 by kernel with the defaults: 4 blocks of 51, by Oustaloup N = 3: 4 of 7),
+/// then one delay line per input, a structure a controller may exploit.
 MpcModel mpc_model_from_tf_matrix(const mimo::TfMatrix& P, double Ts, const MpcModelOptions& options = {});
 /// The SISO case of mpc_model_from_tf_matrix.
 MpcModel mpc_model_from_fotf(const Fotf& G, double Ts, const MpcModelOptions& options = {});

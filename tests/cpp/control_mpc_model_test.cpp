@@ -281,6 +281,8 @@ TEST(MpcModelFromFotf, IntegerFopdtIsExactZohWithWholeAndFractionalDelays) {
     const MpcModel m = mpc_model_from_fotf(g, 0.3, o);
     expect_fopdt_step(m, 2.5, 3.0, l, 0.3, 1e-12);
   }
+  // A slow process sampled slowly (the realization's band follows Ts).
+  expect_fopdt_step(mpc_model_from_fotf(Fotf::parse("2*exp(-75*s)/(300s+1)"), 50.0, o), 2.0, 300.0, 75.0, 50.0, 1e-12);
   // A fractional delay shifts each switch of a held input inside the sample: a pulse of one sample.
   const MpcModel m = mpc_model_from_fotf(Fotf::parse("exp(-0.45*s)/(2s+1)"), 0.3, o);
   Eigen::MatrixXd u = Eigen::MatrixXd::Zero(1, 20);

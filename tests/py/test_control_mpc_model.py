@@ -80,6 +80,22 @@ def test_pseudo_state_space_kernel_matches_mittag_leffler():
     assert np.max(np.abs(y - ml_step(K, T, 0.9, 0.2 * np.arange(41)))) / abs(K) < 5e-3
 
 
+def test_multi_order_pseudo_state_space_object():
+    # Any object with A, B, C, D and one alpha per state: eq. 5.13's and 5.14's (0, 0) elements
+    # side by side (orders 0.9 and 0.8), one input, their outputs summed.
+    class Model:
+        A = np.diag([-1 / 6.73, -1 / 15.7])
+        B = np.array([[-0.018 / 6.73], [-0.158 / 15.7]])
+        C = np.array([[1.0, 1.0]])
+        D = np.zeros((1, 1))
+        alpha = np.array([0.9, 0.8])
+
+    t = 0.2 * np.arange(41)
+    y = mpc_model(Model(), 0.2).simulate(np.ones(41))[0]
+    ref = ml_step(-0.018, 6.73, 0.9, t) + ml_step(-0.158, 15.7, 0.8, t)
+    assert np.max(np.abs(y - ref)) / 0.176 < 5e-3
+
+
 def test_kernel_long_run_matches_mittag_leffler():
     # 2000 samples (400 s): the compressed memory keeps the slow Mittag-Leffler tail.
     m = mpc_model(fracpp.tf("-0.158/(15.7s^0.8+1)"), 0.2)

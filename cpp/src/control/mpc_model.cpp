@@ -42,6 +42,8 @@ using Eigen::Index;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
+constexpr double kPi = 3.14159265358979323846;
+
 // One input sample v_input(k - lag) entering a block's state (b) and the outputs (d).
 struct Tap {
   Index input = 0;
@@ -188,11 +190,16 @@ Block element_block(const Fotf& g, Index i, Index input, Index n_outputs, double
     add_delayed_taps(block.taps, input, delay, g_new.col(0), g_old.col(0), delay.fraction > 0.0 ? none : d, d);
     return block;
   }
-  if (o.method == MpcModelMethod::integer) check_integer_orders(g0, label);
   ElementFilterOptions eo;
   eo.omega_b = o.omega_b;
   eo.omega_h = o.omega_h;
   eo.order = o.order;
+  if (o.method == MpcModelMethod::integer) {
+    check_integer_orders(g0, label);
+    // Integer powers are realized exactly; the band only scales the rational function in s / omega_0.
+    eo.omega_b = 1e-3 * kPi / ts;
+    eo.omega_h = 0.1 * kPi / ts;
+  }
   eo.method = FractionalApprox::oustaloup;
   const StateSpace ss = realize_element(g0, ts, eo).zpk.to_state_space();
   VectorXd g_new, g_old;

@@ -130,8 +130,9 @@ def mpc_model(sys, Ts=None, method="kernel", *, tol=1e-8, window=8, horizon_step
     ----------
     sys : TfMatrix, Fotf, FotfSum, FoStateSpace, python-control StateSpace, (A, B, C, D) or MpcModel
         A TfMatrix or SISO element (own orders and delays per element) is realized element by
-        element as ``method`` says. A :class:`~fracpp.FoStateSpace` is predicted exactly (kernel;
-        with alpha = 1 and ``method="integer"`` by exact ZOH). A discrete python-control
+        element as ``method`` says. A :class:`~fracpp.FoStateSpace`, or any object with ``A, B, C,
+        D`` and ``alpha`` (one order, or one per state, as :class:`~fracpp.FractionalStepper`
+        takes), is predicted exactly (kernel; with alpha = 1 and ``method="integer"`` by exact ZOH). A discrete python-control
         StateSpace is taken as it is (its ``dt`` is ``Ts``), a continuous one is discretized by
         exact zero-order hold. An ``(A, B, C, D)`` tuple is discrete at ``Ts``, or continuous
         (exact ZOH) with ``continuous=True``.
@@ -192,17 +193,18 @@ def mpc_model(sys, Ts=None, method="kernel", *, tol=1e-8, window=8, horizon_step
     if isinstance(sys, tuple) and len(sys) == 4:
         A, B, C, D = (matrix(x, name) for x, name in zip(sys, "ABCD"))
         return MpcModel._wrap(_core.mpc_model_from_state_space(A, B, C, D, Ts, bool(continuous)))
-    if isinstance(sys, FoStateSpace):
+    if isinstance(sys, FoStateSpace) or all(hasattr(sys, k) for k in ("A", "B", "C", "D", "alpha")):
+        A, B, C, D = (matrix(getattr(sys, k), k) for k in "ABCD")
+        alpha = np.atleast_1d(np.asarray(sys.alpha, dtype=float)).ravel()
         if method == "integer":
-            if sys.alpha != 1.0:
+            if not np.all(alpha == 1.0):
                 raise ValueError(f"method 'integer' needs alpha = 1, got alpha = {sys.alpha}")
-            return MpcModel._wrap(_core.mpc_model_from_state_space(sys.A, sys.B, sys.C, sys.D, Ts, True))
+            return MpcModel._wrap(_core.mpc_model_from_state_space(A, B, C, D, Ts, True))
         if method != "kernel":
             raise ValueError(f"a pseudo state space is predicted by method 'kernel' (or 'integer' for alpha = 1), "
                              f"got {method!r}")
-        return MpcModel._wrap(_core.mpc_model_from_fode(
-            sys.A, sys.B, sys.C, sys.D, np.atleast_1d(float(sys.alpha)), Ts, opts["tol"], opts["window"],
-            opts["horizon_steps"], opts["substeps"]))
+        return MpcModel._wrap(_core.mpc_model_from_fode(A, B, C, D, alpha, Ts, opts["tol"], opts["window"],
+                                                        opts["horizon_steps"], opts["substeps"]))
     if isinstance(sys, Fotf):
         return MpcModel._wrap(_core.mpc_model_from_fotf(sys._c, Ts, **opts))
     if isinstance(sys, (TfMatrix, FotfSum)):

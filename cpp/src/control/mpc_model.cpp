@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -43,6 +44,13 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 constexpr double kPi = 3.14159265358979323846;
+
+// A number as a description shows it (6 significant digits; errors use detail::format_double).
+std::string shown(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 
 // One input sample v_input(k - lag) entering a block's state (b) and the outputs (d).
 struct Tap {
@@ -292,9 +300,9 @@ const char* method_name(MpcModelMethod method) {
 
 std::string matrix_description(const char* what, const mimo::TfMatrix& p, double ts, const MpcModelOptions& o) {
   std::string s = std::string(what) + " " + std::to_string(p.noutputs()) + "x" + std::to_string(p.ninputs()) +
-                  ", method " + method_name(o.method) + ", Ts = " + detail::format_double(ts);
+                  ", method " + method_name(o.method) + ", Ts = " + shown(ts);
   if (o.method == MpcModelMethod::kernel) {
-    s += ", tol " + detail::format_double(o.predictor.tol) + ", window " + std::to_string(o.predictor.window) +
+    s += ", tol " + shown(o.predictor.tol) + ", window " + std::to_string(o.predictor.window) +
          ", substeps " + std::to_string(o.predictor.substeps);
   } else if (o.method == MpcModelMethod::oustaloup) {
     s += ", Oustaloup N = " + std::to_string(o.order);
@@ -326,7 +334,7 @@ MpcModel mpc_model_from_fode(const LinearFodeModel& model, double Ts, const MpcP
   for (Index j = 0; j < model.n_inputs(); ++j) block.taps.push_back({j, 0, g_new.col(j), model.D().col(j)});
   return assemble({block}, model.n_inputs(), model.n_outputs(), Ts, MpcInputMap::linear,
                   "FO pseudo state space, " + std::to_string(model.n_states()) + " states, kernel predictor, Ts = " +
-                      detail::format_double(Ts) + ", tol " + detail::format_double(options.tol) + ", window " +
+                      shown(Ts) + ", tol " + shown(options.tol) + ", window " +
                       std::to_string(options.window) + ", substeps " + std::to_string(options.substeps));
 }
 
@@ -346,7 +354,7 @@ MpcModel mpc_model_from_fotf(const Fotf& G, double Ts, const MpcModelOptions& op
   if (!G.is_zero()) blocks.push_back(element_block(G, 0, 0, 1, Ts, options, "G"));
   return assemble(blocks, 1, 1, Ts, MpcInputMap::linear, "Fotf " + G.to_string() + ", method " +
                                                             method_name(options.method) + ", Ts = " +
-                                                            detail::format_double(Ts));
+                                                            shown(Ts));
 }
 
 MpcModel mpc_model_switched(const mimo::TfMatrix& positive, const mimo::TfMatrix& negative, double Ts,
@@ -377,7 +385,7 @@ MpcModel mpc_model_from_state_space(const Eigen::Ref<const MatrixXd>& A, const E
   m.C = C;
   m.D = D;
   m.Ts = Ts;
-  m.description = "discrete state space, " + std::to_string(A.rows()) + " states, Ts = " + detail::format_double(Ts);
+  m.description = "discrete state space, " + std::to_string(A.rows()) + " states, Ts = " + shown(Ts);
   m.validate();
   return m;
 }
@@ -395,7 +403,7 @@ MpcModel mpc_model_from_continuous_state_space(const Eigen::Ref<const MatrixXd>&
   const MatrixXd e = big.exp();
   MpcModel model = mpc_model_from_state_space(e.topLeftCorner(n, n), e.topRightCorner(n, m), C, D, Ts);
   model.description = "continuous state space by exact ZOH, " + std::to_string(n) + " states, Ts = " +
-                      detail::format_double(Ts);
+                      shown(Ts);
   return model;
 }
 

@@ -1,7 +1,9 @@
 """Closed-loop analysis of delayed FO loops (fracpp.control.feedback_loop): time of Ms, margins,
 the Nyquist count and a 500-point closed-loop step; accuracy of the step against an independent
 simulation (Grunwald-Letnikov with Richardson extrapolation for the FO loop, a Pade-free
-discrete loop for the integer one); python-control side by side on a Pade approximation."""
+discrete loop for the integer one); python-control side by side on a Pade approximation; long
+horizons (10 and 20 (L + 2 pi / omega_c)) on the issue's plant with its FO-PI (error estimate,
+time) and on an integer loop against the exact method-of-steps solution (error, time)."""
 import pathlib
 import sys
 
@@ -14,8 +16,8 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "
 import fracpp  # noqa: E402
 from _timing import timeit  # noqa: E402
 from fracpp.control import feedback_loop, fopi  # noqa: E402
-from test_control_loop import (BLT, WOOD_BERRY, _discrete, _gl_loop, _simulate_discrete,  # noqa: E402
-                               _simulate_wood_berry)
+from test_control_loop import (BLT, WOOD_BERRY, _discrete, _gl_loop, _method_of_steps,  # noqa: E402
+                               _simulate_discrete, _simulate_wood_berry)
 
 
 def main():
@@ -58,6 +60,28 @@ def main():
         print(f"{'':<44} {f'Pade {order}: pm (deg)':<28} {pm:>14.6f}")
     m = loop.margins()
     print(f"{'':<44} {'fracpp exact pm (deg)':<28} {m.pm:>14.6f}")
+
+    # Long horizons: the issue's plant with its FO-PI, and the integer loop against the exact
+    # delay-differential solution, at 10 and 20 (L + 2 pi / omega_c).
+    issue = feedback_loop("12.8 exp(-s)/(16.7 s^0.5 + 1)", fopi(0.307467, 0.21825, 0.947867))
+    base = issue._default_times()[-1]
+    for mult in (1, 2):
+        tl = np.linspace(0, mult * base, 500)
+        r = issue.step_response(tl)
+        name = f"FO issue loop, 500 pts to {mult * base:.0f} s"
+        print(f"{name:<44} {'success':<28} {str(r.success):>14}")
+        print(f"{'':<44} {'max error estimate y':<28} {np.max(r.output_error):>14.3e}")
+        print(f"{'':<44} {'step time (ms)':<28} {1e3 * timeit(lambda: issue.step_response(tl), 1):>14.3f}")
+    wc_int = loop.margins().wgc
+    base = 10 * (2.0 + 2 * np.pi / wc_int)
+    for mult in (1, 2):
+        tl = np.linspace(0, mult * base, 500)
+        r = loop.step_response(tl)
+        y_ref, _ = _method_of_steps(2.0, mult * base, "reference")(tl)
+        name = f"int loop, 500 pts to {mult * base:.0f} s"
+        print(f"{name:<44} {'max |y - y_steps|':<28} {np.max(np.abs(r.outputs - y_ref)):>14.3e}")
+        print(f"{'':<44} {'max error estimate y':<28} {np.max(r.output_error):>14.3e}")
+        print(f"{'':<44} {'step time (ms)':<28} {1e3 * timeit(lambda: loop.step_response(tl), 1):>14.3f}")
 
     # Wood-Berry column with Luyben's BLT PI: generalized Nyquist and the 2 x 2 step matrix.
     P = fracpp.TfMatrix(WOOD_BERRY)

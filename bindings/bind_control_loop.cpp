@@ -108,6 +108,7 @@ void bind_control_loop(py::module_& m) {
       .def("step_response", &FeedbackLoop::step_response, py::arg("t"), py::arg("signal") = LoopSignal::reference,
            py::arg("nodes") = 0, py::arg("tol") = 1e-6);
   py::class_<MimoLoopResponse>(m, "MimoLoopResponse", "Step-response matrix of a decentralized loop.")
+      .def_readonly("signal", &MimoLoopResponse::signal)
       .def_readonly("time", &MimoLoopResponse::time)
       .def_readonly("outputs", &MimoLoopResponse::outputs)
       .def_readonly("inputs", &MimoLoopResponse::inputs)
@@ -143,8 +144,8 @@ void bind_control_loop(py::module_& m) {
           },
           py::arg("which"), py::arg("s"), "The matrix at every point of s, shape (len(s), n, n).")
       .def("stability", &MimoFeedbackLoop::stability)
-      .def("step_response", &MimoFeedbackLoop::step_response, py::arg("t"), py::arg("nodes") = 0,
-           py::arg("tol") = 1e-6);
+      .def("step_response", &MimoFeedbackLoop::step_response, py::arg("t"),
+           py::arg("signal") = LoopSignal::reference, py::arg("nodes") = 0, py::arg("tol") = 1e-6);
 }
 
 }  // namespace fracpp::bindings

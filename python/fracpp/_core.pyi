@@ -2311,6 +2311,9 @@ class MimoLoopResponse:
     def outputs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
     @property
+    def signal(self) -> LoopSignal:
+        ...
+    @property
     def success(self) -> bool:
         ...
     @property
@@ -2330,7 +2333,7 @@ class MimoFeedbackLoop:
         """
     def stability(self) -> LoopStability:
         ...
-    def step_response(self, t: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], nodes: typing.SupportsInt | typing.SupportsIndex = 0, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> MimoLoopResponse:
+    def step_response(self, t: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], signal: LoopSignal = LoopSignal.reference, nodes: typing.SupportsInt | typing.SupportsIndex = 0, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> MimoLoopResponse:
         ...
     @property
     def size(self) -> int:

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <complex>
 #include <stdexcept>
+#include <vector>
 
 #include "fracpp/control/fopid.hpp"
 #include "fracpp/control/loop.hpp"
@@ -188,6 +189,102 @@ TEST(FeedbackLoop, StepOfDelayedIntegratorLoopMatchesExactSeries) {
   }
 }
 
+TEST(FeedbackLoop, LongHorizonStepOfDelayedIntegratorLoopMatchesMethodOfSteps) {
+  // y' = k (1 - y(t - 1)), y = 0 for t <= 1 (G = e^{-s}/s, C = k): by the method of steps y is a
+  // polynomial on each [m, m + 1], y(m + tau) = sum_j c_j^(m) tau^j with
+  // c_j^(m) = -k c_{j-1}^(m-1) / j (j >= 2), c_1^(m) = k (1 - c_0^(m-1)), c_0^(m) = y(m); its
+  // coefficients fall like k^j / j!, so the recursion is exact to rounding at any horizon. The
+  // horizon is 20 (L + 2 pi / omega_c) = 20 (1 + 4 pi) = 271 s.
+  const double k = 0.5;
+  const int last = 272;
+  // c[m]: the coefficients of y on [m, m + 1] in tau = t - m; y = 0 on [0, 1].
+  std::vector<std::vector<double>> c(static_cast<std::size_t>(last + 1));
+  c[0] = {0.0};
+  for (std::size_t m = 1; m <= static_cast<std::size_t>(last); ++m) {
+    const std::vector<double>& p = c[m - 1];
+    std::vector<double> q(p.size() + 1, 0.0);
+    for (double v : p) q[0] += v;
+    q[1] = k * (1.0 - p[0]);
+    for (std::size_t j = 2; j < q.size(); ++j) q[j] = -k * p[j - 1] / static_cast<double>(j);
+    c[m] = q;
+  }
+  auto exact = [&](double t) {
+    const auto m = static_cast<std::size_t>(std::floor(t));
+    double v = 0.0, p = 1.0;
+    for (double cj : c[m]) {
+      v += cj * p;
+      p *= t - static_cast<double>(m);
+    }
+    return v;
+  };
+  const FeedbackLoop loop = gain_loop(integrator(1.0, 1.0), k);
+  Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(300, 0.0, 271.0);
+  for (LoopSignal signal : {LoopSignal::reference, LoopSignal::disturbance}) {
+    const LoopResponse r = loop.step_response(t, signal);
+    ASSERT_TRUE(r.success) << r.message;
+    for (Eigen::Index i = 0; i < t.size(); ++i) {
+      const double y = exact(t(i));
+      // disturbance: G / (1 + k G) / s = T / (k s), and u = -T / s.
+      const double ys = signal == LoopSignal::reference ? y : y / k;
+      const double us = signal == LoopSignal::reference ? k * (1.0 - y) : -y;
+      EXPECT_NEAR(r.output(i), ys, 1e-6) << t(i);
+      EXPECT_NEAR(r.control(i), us, 1e-6) << t(i);
+      EXPECT_LE(std::abs(r.output(i) - ys), std::max(r.output_error(i), 1e-12) * 10.0 + 1e-9) << t(i);
+    }
+    EXPECT_LE(r.output_error.maxCoeff(), 1e-6);
+  }
+}
+
+namespace {
+
+// Grunwald-Letnikov simulation (step h, 1 / h whole, full history) of the issue's loop
+// y = 12.8 e^{-s} / (16.7 s^0.5 + 1) u, u = (kp + ki s^-lambda)(1 - y): 16.7 D^0.5 y + y =
+// 12.8 u(t - 1) implicit in y, the delay an exact line of 1 / h samples. Returns y at every step.
+std::vector<double> gl_loop(double h, double tend, double kp, double ki, double lambda) {
+  const auto n = static_cast<std::size_t>(std::lround(tend / h)) + 1;
+  const auto d = static_cast<std::size_t>(std::lround(1.0 / h));
+  std::vector<double> wa(n), wi(n), y(n, 0.0), e(n, 0.0), u(n, 0.0);
+  wa[0] = wi[0] = 1.0;
+  for (std::size_t k = 1; k < n; ++k) {
+    wa[k] = wa[k - 1] * (1.0 - 1.5 / static_cast<double>(k));
+    wi[k] = wi[k - 1] * (1.0 - (1.0 - lambda) / static_cast<double>(k));
+  }
+  const double c = 16.7 / std::sqrt(h), ci = ki * std::pow(h, lambda);
+  for (std::size_t k = 0; k < n; ++k) {
+    double hist = 0.0;
+    for (std::size_t j = 1; j <= k; ++j) hist += wa[j] * y[k - j];
+    const double drive = k >= d ? 12.8 * u[k - d] : 0.0;
+    y[k] = (drive - c * hist) / (c + 1.0);
+    e[k] = 1.0 - y[k];
+    double integral = 0.0;
+    for (std::size_t j = 0; j <= k; ++j) integral += wi[j] * e[k - j];
+    u[k] = kp * e[k] + ci * integral;
+  }
+  return y;
+}
+
+}  // namespace
+
+TEST(FeedbackLoop, LongHorizonStepOfIssuePlantMatchesGrunwaldLetnikov) {
+  // The issue's plant and FO-PI out to 20 (L + 2 pi / omega_c) = 438 s (before: de Hoog with the
+  // delay pieces erred by 1e-3 at 220 s and 1e-2 at 400 s, and its estimate said 0.29). Reference:
+  // GL at h = 0.02 and 0.01, Richardson-extrapolated (first-order scheme), at times off the
+  // delay's multiples (where the scheme's step jumps).
+  const double kp = 0.307467, ki = 0.21825, lambda = 0.947867;
+  const FeedbackLoop loop(Siso(first_order(12.8, 16.7, 0.5, 1.0)), fopi(kp, ki, lambda));
+  const double tend = 440.0;
+  const std::vector<double> y1 = gl_loop(0.02, tend, kp, ki, lambda), y2 = gl_loop(0.01, tend, kp, ki, lambda);
+  Eigen::VectorXd t(23);
+  for (Eigen::Index i = 0; i < t.size(); ++i) t(i) = 0.5 + 0.5 * static_cast<double>(i) + 19.0 * static_cast<double>(i);
+  const LoopResponse r = loop.step_response(t, LoopSignal::reference);
+  ASSERT_TRUE(r.success) << r.message;
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    const auto k = static_cast<std::size_t>(std::lround(t(i) / 0.02));
+    EXPECT_NEAR(r.output(i), 2.0 * y2[2 * k] - y1[k], 3e-6) << t(i);
+  }
+  EXPECT_LE(r.output_error.maxCoeff(), 1e-6);
+}
+
 TEST(FeedbackLoop, DisturbanceStepOfFirstOrderLoopMatchesClosedForm) {
   // G = 1/s, C = k: y_d = (1 - e^{-kt}) / k, u_d = -(1 - e^{-kt}).
   const double k = 1.5;
@@ -265,7 +362,7 @@ TEST(MimoFeedbackLoop, DiagonalDelayedIntegratorsMatchExactSeriesWithoutInteract
   ASSERT_TRUE(st.success) << st.message;
   EXPECT_TRUE(st.stable);
   Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(31, 0.0, 9.0);
-  const MimoLoopResponse r = loop.step_response(t, 48);
+  const MimoLoopResponse r = loop.step_response(t, LoopSignal::reference, 48);
   ASSERT_TRUE(r.success) << r.message;
   for (Eigen::Index i = 0; i < t.size(); ++i) {
     double y = 0.0, fact = 1.0;
@@ -277,6 +374,32 @@ TEST(MimoFeedbackLoop, DiagonalDelayedIntegratorsMatchExactSeriesWithoutInteract
     EXPECT_NEAR(r.outputs(3, i), y, 2e-4) << t(i);
     EXPECT_NEAR(r.outputs(1, i), 0.0, 1e-12);
     EXPECT_NEAR(r.inputs(0, i), 0.5 * (1.0 - y), 2e-4) << t(i);
+  }
+}
+
+TEST(MimoFeedbackLoop, LoadDisturbanceOnDiagonalDelayedIntegratorsMatchesExactSeries) {
+  // G = e^{-s}/s, K = k: G / (1 + k G) = sum_{n >= 1} (-k)^{n-1} (e^{-s}/s)^n, so the output of a
+  // unit load step is y(t) = sum_{n < t} (-k)^{n-1} (t - n)^n / n! and the controller's output
+  // -k y; no interaction.
+  const double k = 0.5;
+  const Siso g = integrator(1.0, 1.0), zero = Fotf::constant(0.0);
+  const mimo::TfMatrix P({{g, zero}, {zero, g}});
+  const MimoFeedbackLoop loop(P, {Siso(Fotf::constant(k)), Siso(Fotf::constant(k))});
+  Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(31, 0.0, 9.0);
+  const MimoLoopResponse r = loop.step_response(t, LoopSignal::disturbance, 48);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.signal, LoopSignal::disturbance);
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    double y = 0.0, fact = 1.0;
+    for (int n = 1; n < t(i); ++n) {
+      fact *= n;
+      y += std::pow(-k, n - 1) * std::pow(t(i) - n, n) / fact;
+    }
+    EXPECT_NEAR(r.outputs(0, i), y, 2e-4) << t(i);
+    EXPECT_NEAR(r.outputs(3, i), y, 2e-4) << t(i);
+    EXPECT_NEAR(r.outputs(2, i), 0.0, 1e-12);
+    EXPECT_NEAR(r.inputs(3, i), -k * y, 2e-4) << t(i);
+    EXPECT_NEAR(r.inputs(1, i), 0.0, 1e-12);
   }
 }
 

@@ -161,6 +161,59 @@ def test_integer_delayed_loop_against_discrete_python_control(signal):
     assert np.all(r.output_error < 1e-5)
 
 
+def _method_of_steps(delay, tend, signal):
+    """Exact delay-differential simulation (method of steps, scipy's solve_ivp at rtol 1e-12) of
+    G = e^{-2 s} / (3 s + 1), C = 0.6 + 0.2 / s: x' = (v(t - delay) - x) / 3 with the plant input
+    v = u + d, u = 0.6 e + 0.2 z, z' = e = r - x; one interval [m delay, (m + 1) delay] at a time,
+    the delayed input from the previous interval's dense output (the solution's kinks at the
+    delay's multiples are interval ends). Returns a callable t -> (y, u)."""
+    from scipy.integrate import solve_ivp
+    r, d = (1.0, 0.0) if signal == "reference" else (0.0, 1.0)
+    pieces = []
+
+    def rhs(t, w, prev):
+        if prev is None:
+            v = 0.0
+        else:
+            xd, zd = prev(t - delay)
+            v = 0.6 * (r - xd) + 0.2 * zd + d
+        return [(v - w[0]) / 3.0, r - w[0]]
+
+    w0, prev = [0.0, 0.0], None
+    for m in range(int(np.ceil(tend / delay))):
+        sol = solve_ivp(rhs, (m * delay, (m + 1) * delay), w0, method="DOP853", rtol=1e-12, atol=1e-14,
+                        dense_output=True, args=(prev,))
+        pieces.append(sol.sol)
+        w0, prev = sol.y[:, -1], sol.sol
+
+    def at(t):
+        t = np.asarray(t, dtype=float)
+        w = np.array([pieces[min(int(tt // delay), len(pieces) - 1)](tt) for tt in t]).T
+        return w[0], 0.6 * (r - w[0]) + 0.2 * w[1]
+    return at
+
+
+@pytest.mark.parametrize("signal", ["reference", "disturbance"])
+def test_integer_delayed_loop_long_horizon_against_method_of_steps(signal):
+    # Out to 20 (L + 2 pi / omega_c), with omega_c from brentq on |L(j w)| = 1; every sample within
+    # 1e-6 of the exact delay-differential solution, and the error estimate at or above the error.
+    from scipy.optimize import brentq
+    delay = 2.0
+    L = lambda w: abs((0.6 + 0.2 / (1j * w)) / (3j * w + 1))
+    wc = brentq(lambda w: L(w) - 1.0, 0.01, 10.0, xtol=1e-14)
+    tend = 20 * (delay + 2 * np.pi / wc)
+    assert tend > 400
+    loop = feedback_loop(fracpp.tf("exp(-2 s)/(3 s + 1)"), fopi(0.6, 0.2, 1.0))
+    t = np.linspace(0.0, tend, 301)
+    r = loop.step_response(t, signal=signal)
+    assert r.success, r.message
+    y_ref, u_ref = _method_of_steps(delay, tend, signal)(t)
+    np.testing.assert_allclose(r.outputs, y_ref, atol=1e-6)
+    np.testing.assert_allclose(r.control, u_ref, atol=1e-6)
+    assert np.all(np.abs(r.outputs - y_ref) <= 10 * r.output_error + 1e-9)
+    assert np.max(r.output_error) < 1e-6
+
+
 def _gl_weights(alpha, n):
     w = np.empty(n)
     w[0] = 1.0
@@ -294,22 +347,26 @@ WB_ELEMENTS = [[(12.8, 16.7, 1.0), (-18.9, 21.0, 3.0)], [(6.6, 10.9, 7.0), (-19.
 BLT = [(0.375, 8.29), (-0.075, 23.6)]  # Luyben 1986, biggest log-modulus tuning
 
 
-def _simulate_wood_berry(pi_settings, dt, n, ref):
+def _simulate_wood_berry(pi_settings, dt, n, ref, signal="reference"):
     """The Wood-Berry loop with decentralized PI, every element discretized by control.c2d
-    (tustin) and its delay exact in samples; unit step on reference `ref` (1/2 at k = 0)."""
+    (tustin) and its delay exact in samples; unit step (1/2 at k = 0) on reference `ref`, or
+    (signal "disturbance") of load disturbance added at plant input `ref`. Returns t, y and the
+    controller outputs u (before the disturbance is added)."""
     plants = [[_discrete(control.tf([K], [tau, 1.0]), dt) + (int(round(L / dt)),) for K, tau, L in row]
               for row in WB_ELEMENTS]
     ctrls = [_discrete(control.tf([kc * ti, kc], [ti, 0.0]), dt) for kc, ti in pi_settings]
     w = np.zeros((2, 2, n))
     y, e, u = (np.zeros((2, n)) for _ in range(3))
-    r = np.zeros((2, n))
-    r[ref] = 1.0
-    r[ref, 0] = 0.5
+    r, dist = np.zeros((2, n)), np.zeros((2, n))
+    step = r if signal == "reference" else dist
+    step[ref] = 1.0
+    step[ref, 0] = 0.5
+    v = np.zeros((2, n))  # the plant inputs u + dist
     for k in range(n):
         for i in range(2):
             for j in range(2):
                 b, a, d = plants[i][j]
-                acc = sum(b[m] * u[j, k - m - d] for m in range(len(b)) if k - m - d >= 0)
+                acc = sum(b[m] * v[j, k - m - d] for m in range(len(b)) if k - m - d >= 0)
                 acc -= sum(a[m] * w[i, j, k - m] for m in range(1, len(a)) if k - m >= 0)
                 w[i, j, k] = acc
             y[i, k] = w[i, 0, k] + w[i, 1, k]
@@ -318,6 +375,7 @@ def _simulate_wood_berry(pi_settings, dt, n, ref):
             b, a = ctrls[i]
             u[i, k] = sum(b[m] * e[i, k - m] for m in range(len(b)) if k - m >= 0) - \
                 sum(a[m] * u[i, k - m] for m in range(1, len(a)) if k - m >= 0)
+            v[i, k] = u[i, k] + dist[i, k]
     return np.arange(n) * dt, y, u
 
 
@@ -337,6 +395,39 @@ def test_wood_berry_blt_against_discrete_simulation():
         np.testing.assert_allclose(r.inputs[:, ref], u[:, k], atol=2e-3)
     # The interactions are there: y2 moves on a step of r1.
     assert np.max(np.abs(r.outputs[1, 0])) > 0.1
+
+
+def test_wood_berry_blt_load_disturbance_matrix_against_discrete_simulation(tmp_path):
+    import matplotlib.pyplot as plt
+    # A unit load step at plant input j: outputs S P (column j), controller-side plant inputs
+    # -D K S P, against the Pade-free tustin simulation of the whole 2 x 2 loop.
+    P = fracpp.TfMatrix(WOOD_BERRY)
+    loop = feedback_loop(P, [fopi(kc, kc / ti, 1.0) for kc, ti in BLT])
+    dt, n = 0.05, 1601
+    t_eval = np.arange(0.25, 80.0, 2.0)
+    r = loop.step_response(t_eval, nodes=48, tol=1e-4, signal="disturbance")
+    assert r.success, r.message
+    assert r.signal == "disturbance"
+    for j in (0, 1):
+        t, y, u = _simulate_wood_berry(BLT, dt, n, j, signal="disturbance")
+        k = np.round(t_eval / dt).astype(int)
+        np.testing.assert_allclose(r.outputs[:, j], y[:, k], atol=2e-3)
+        np.testing.assert_allclose(r.inputs[:, j], u[:, k], atol=2e-3)
+    # The disturbance reaches the other output (interaction) ...
+    assert np.max(np.abs(r.outputs[1, 0])) > 0.5
+    # ... and integral action rejects it: y -> 0 and the controllers' plant inputs -> -d, i.e.
+    # -I (closed form: y = P(0) (u + d) = 0 with P(0) invertible).
+    late = loop.step_response([1500.0], nodes=48, tol=1e-4, signal="disturbance")
+    assert late.success, late.message
+    np.testing.assert_allclose(late.outputs[:, :, 0], 0.0, atol=1e-4)
+    np.testing.assert_allclose(late.inputs[:, :, 0], -np.eye(2), atol=1e-4)
+    ax = r.plot()
+    assert ax[1][0].get_title() == "d1 -> y2 (interaction)"
+    plt.savefig(tmp_path / "mimo_disturbance.png")
+    plt.close("all")
+    assert (tmp_path / "mimo_disturbance.png").stat().st_size > 1000
+    with pytest.raises(ValueError, match="signal"):
+        loop.step_response([1.0], signal="noise")
 
 
 @pytest.mark.parametrize("factor", [1.0, 4.0])
@@ -411,8 +502,8 @@ def test_plots_of_an_integrating_delayed_loop_show_the_critical_region_and_every
     import matplotlib.pyplot as plt
     # Integral action sends L(jw) to infinity at low frequency: the default view must still show
     # -1 and the Ms circle (before: the axes spanned |L| ~ 5000 and the circle was a dot), and
-    # the steps on the default horizon (whose de Hoog estimate exceeds tol on this loop) must be
-    # drawn and labelled as such (before: both panels were empty).
+    # the steps on the default horizon (10 (L + 2 pi / omega_c) = 219 s) must be drawn, and are
+    # accurate (before the Fourier-series remainder, de Hoog's estimate there was 0.29).
     G = fracpp.tf("12.8 exp(-s)/(16.7 s^0.5 + 1)")
     loop = feedback_loop(G, fopi(0.307467, 0.21825, 0.947867))
     ax = loop.nyquist_plot()
@@ -423,6 +514,9 @@ def test_plots_of_an_integrating_delayed_loop_show_the_critical_region_and_every
     plt.close(ax.figure)
     ax_y, ax_u = loop.step_plot()
     assert len(ax_y.lines) == 2 and len(ax_u.lines) == 2
+    # Plain labels: both responses met tol = 1e-6 (otherwise "... (accuracy not assured)").
+    assert [line.get_label() for line in ax_y.lines] == ["reference", "disturbance"]
+    assert ax_y.lines[0].get_xdata()[-1] == pytest.approx(10 * (1.0 + 2 * np.pi / loop.margins().wgc))
     assert all(len(line.get_xdata()) > 100 for line in ax_y.lines)
     ax_y.figure.savefig(tmp_path / "steps.png")
     plt.close(ax_y.figure)

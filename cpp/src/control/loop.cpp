@@ -595,6 +595,11 @@ LoopStability FeedbackLoop::stability() const {
   return r;
 }
 
+namespace {
+// K of FeedbackLoop::step_response()'s delay-free pieces.
+constexpr int kSeriesPieces = 6;
+}  // namespace
+
 LoopResponse FeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>& t, LoopSignal signal, int nodes,
                                          double tol) const {
   validate_times(t);
@@ -664,12 +669,109 @@ LoopResponse FeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>
       }
     }
   };
+  // With a stable delay-free loop S0 = 1 / (1 + L0), T0 = L0 S0 and Y = T0 (1 - e^{-Ld s}), the
+  // identity 1 - Y = S0 (1 + L) gives 1 / (1 + L) = S0 sum_{n < K} Y^n + Y^K / (1 + L): the pieces
+  // N0 S0 T0^n / s are delay-free and bounded (T0(0) = 1, S0 removes the integral action that makes
+  // the powers (-L0)^n / s above grow like t^n), each shifted exactly by the binomial expansion of
+  // (1 - e^{-Ld s})^n, so the kinks at t = tau + j Ld are placed exactly; the remainder, K orders
+  // of T0's roll-off smoother at every kink, is one Fourier series over the whole horizon
+  // (invert_laplace_fourier), whose error does not grow with t as de Hoog's does (period 4 t, about
+  // 4 t / Ld kinks per period).
+  bool series = delay_ > 0.0 && std::holds_alternative<Fotf>(plant_) &&
+                (!std::holds_alternative<Siso>(controller_) || std::holds_alternative<Fotf>(std::get<Siso>(controller_)));
+  if (series) {
+    const FeedbackLoop delay_free = c0 ? FeedbackLoop(g0, *c0) : FeedbackLoop(g0, controller_);
+    const LoopStability st0 = delay_free.stability();
+    series = st0.success && st0.stable;
+  }
+  std::string remainder_message;
+  auto invert_series = [&](Numerator n0, double tau, double sign, Eigen::VectorXd* f, Eigen::VectorXd* err) {
+    f->setZero(t.size());
+    err->setZero(t.size());
+    auto parts = [&](cd s, cd* num, cd* lz) {
+      const cd c = c0_at(s), g = fracpp::evaluate(g0, s);
+      *lz = c * g;
+      *num = n0 == Numerator::loop ? *lz : (n0 == Numerator::controller ? c : g);
+    };
+    // The pieces gathered by shift: the terms with e^{-j Ld s} add up to
+    // (-1)^j N0 S0 sum_{n = j}^{K-1} C(n, j) T0^n, one delay-free transform per shift.
+    for (int j = 0; j < kSeriesPieces; ++j) {
+      auto piece = [&, j](cd s) {
+        cd num, lz;
+        parts(s, &num, &lz);
+        const cd s0 = 1.0 / (1.0 + lz), t0 = lz * s0;
+        cd power = 1.0, sum = 0.0;
+        double binom = 1.0;  // C(n, j)
+        for (int n = 0; n < kSeriesPieces; ++n) {
+          if (n > j) binom = binom * n / (n - j);
+          if (n >= j) sum += binom * power;
+          power *= t0;
+        }
+        return (j % 2 ? -1.0 : 1.0) * num * s0 * sum;
+      };
+      const double shift = tau + j * delay_;
+      std::vector<double> shifted;
+      std::vector<Eigen::Index> idx;
+      for (Eigen::Index i = 0; i < t.size(); ++i) {
+        if (t(i) > shift) {
+          shifted.push_back(t(i) - shift);
+          idx.push_back(i);
+        } else if (t(i) == shift) {
+          (*f)(i) += sign * piece(cd(1e12, 0.0)).real();
+        }
+      }
+      if (shifted.empty()) continue;
+      InverseLaplaceOptions opt;
+      opt.nodes = nodes;
+      opt.tol = tol;
+      const Eigen::Map<const Eigen::VectorXd> ts(shifted.data(), static_cast<Eigen::Index>(shifted.size()));
+      const InverseLaplaceResult res =
+          invert_laplace([&](cd s) { return piece(s) / s; }, ts, InverseLaplaceMethod::dehoog, {}, opt);
+      for (std::size_t k = 0; k < idx.size(); ++k) {
+        (*f)(idx[k]) += sign * res.f(static_cast<Eigen::Index>(k));
+        (*err)(idx[k]) += res.error_estimate(static_cast<Eigen::Index>(k));
+      }
+    }
+    std::vector<double> shifted;
+    std::vector<Eigen::Index> idx;
+    for (Eigen::Index i = 0; i < t.size(); ++i) {
+      if (t(i) > tau) {
+        shifted.push_back(t(i) - tau);
+        idx.push_back(i);
+      }
+    }
+    if (shifted.empty()) return;
+    auto remainder = [&](cd s) {
+      cd num, lz;
+      parts(s, &num, &lz);
+      const cd e = std::exp(-delay_ * s), y = lz / (1.0 + lz) * (1.0 - e);
+      cd v = num / ((1.0 + lz * e) * s);
+      for (int k = 0; k < kSeriesPieces; ++k) v *= y;
+      return v;
+    };
+    FourierInversionOptions fo;
+    fo.tol = 0.25 * tol;
+    const Eigen::Map<const Eigen::VectorXd> ts(shifted.data(), static_cast<Eigen::Index>(shifted.size()));
+    const FourierInversion res = invert_laplace_fourier(remainder, ts, fo);
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      (*f)(idx[k]) += sign * res.f(static_cast<Eigen::Index>(k));
+      (*err)(idx[k]) += res.error_estimate(static_cast<Eigen::Index>(k));
+    }
+    remainder_message += (remainder_message.empty() ? "" : "; ") + std::string("remainder ") + res.message;
+  };
+  const auto run = [&](Numerator n0, double tau, double sign, Eigen::VectorXd* f, Eigen::VectorXd* err) {
+    if (series) {
+      invert_series(n0, tau, sign, f, err);
+    } else {
+      invert(n0, tau, sign, f, err);
+    }
+  };
   if (signal == LoopSignal::reference) {
-    invert(Numerator::loop, delay_, 1.0, &r.output, &r.output_error);
-    invert(Numerator::controller, cdelay, 1.0, &r.control, &r.control_error);
+    run(Numerator::loop, delay_, 1.0, &r.output, &r.output_error);
+    run(Numerator::controller, cdelay, 1.0, &r.control, &r.control_error);
   } else {
-    invert(Numerator::plant, gdelay, 1.0, &r.output, &r.output_error);
-    invert(Numerator::loop, delay_, -1.0, &r.control, &r.control_error);
+    run(Numerator::plant, gdelay, 1.0, &r.output, &r.output_error);
+    run(Numerator::loop, delay_, -1.0, &r.control, &r.control_error);
   }
   auto judge = [&](const Eigen::VectorXd& f, const Eigen::VectorXd& e, const char* name, std::string* msg) {
     const bool finite = f.allFinite() && e.allFinite();
@@ -681,9 +783,11 @@ LoopResponse FeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>
   const bool oky = judge(r.output, r.output_error, "output", &my);
   const bool oku = judge(r.control, r.control_error, "control", &mu);
   r.success = oky && oku;
-  r.message = (r.success ? "converged (de Hoog on Re s > 0): " : "accuracy not assured (de Hoog on Re s > 0, tol " +
-                                                                       detail::format_double(tol) + "): ") +
-              my + ", " + mu;
+  const std::string method = series ? "delay-free closed-loop pieces by de Hoog, remainder by a Fourier series"
+                                    : "de Hoog on Re s > 0";
+  r.message = (r.success ? "converged (" + method + "): "
+                         : "accuracy not assured (" + method + ", tol " + detail::format_double(tol) + "): ") +
+              my + ", " + mu + (remainder_message.empty() ? "" : " (" + remainder_message + ")");
   return r;
 }
 
@@ -887,14 +991,15 @@ MimoStability MimoFeedbackLoop::stability() const {
   return r;
 }
 
-MimoLoopResponse MimoFeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>& t, int nodes,
-                                                 double tol) const {
+MimoLoopResponse MimoFeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>& t, LoopSignal signal,
+                                                 int nodes, double tol) const {
   validate_times(t);
   if (nodes < 0 || nodes > 2000) {
     throw std::invalid_argument("nodes must be in [0, 2000] (0: default), got " + std::to_string(nodes));
   }
   require_positive(tol, "tol");
   MimoLoopResponse r;
+  r.signal = signal;
   r.time = t;
   const MimoStability st = stability();
   if (!st.success || !st.stable) {
@@ -908,7 +1013,8 @@ MimoLoopResponse MimoFeedbackLoop::step_response(const Eigen::Ref<const Eigen::V
   r.output_error.setZero(n * n, m);
   r.input_error.setZero(n * n, m);
   // Every element is inverted at the same nodes in the same order (they depend only on t), so the
-  // matrices T(s) and D K S(s) are computed once, on the first element's pass, and replayed.
+  // output and input matrices (T and D K S, or S P and -D K S P) are computed once, on the first
+  // element's pass, and replayed.
   std::vector<cd> nodes_seen;
   std::vector<Eigen::MatrixXcd> tvals, uvals;
   std::size_t cursor = 0;
@@ -918,8 +1024,13 @@ MimoLoopResponse MimoFeedbackLoop::step_response(const Eigen::Ref<const Eigen::V
     const Eigen::MatrixXcd l = loop_parts(s, &dk);
     const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(Eigen::MatrixXcd::Identity(n, n) + l);
     nodes_seen.push_back(s);
-    tvals.push_back(lu.solve(l));
-    uvals.push_back(dk * lu.inverse());
+    if (signal == LoopSignal::reference) {
+      tvals.push_back(lu.solve(l));
+      uvals.push_back(dk * lu.inverse());
+    } else {
+      tvals.push_back(lu.solve(plant_.evaluate(s)));
+      uvals.push_back(-dk * tvals.back());
+    }
     cursor = nodes_seen.size();
     return nodes_seen.size() - 1;
   };

@@ -266,6 +266,71 @@ InverseLaplaceResult invert_laplace(const LaplaceFunction& F, const Eigen::Ref<c
   return run(F, t, method, ps, options, 0.0);
 }
 
+FourierInversion invert_laplace_fourier(const LaplaceFunction& F, const Eigen::Ref<const Eigen::VectorXd>& t,
+                                        const FourierInversionOptions& options) {
+  if (!F) throw std::invalid_argument("F must be a callable");
+  check_times(t, false);
+  require_finite(options.abscissa, "abscissa");
+  require_in_range(options.damping, 1.0, 700.0, "damping");
+  require_in_range(options.period_factor, 1.0, 1e6, "period_factor");
+  if (options.min_terms < 2 || options.max_terms < options.min_terms || options.max_terms > (1 << 24)) {
+    throw std::invalid_argument("terms must satisfy 2 <= min_terms <= max_terms <= 2^24, got " +
+                                std::to_string(options.min_terms) + " and " + std::to_string(options.max_terms));
+  }
+  require_positive(options.tol, "tol");
+  FourierInversion res;
+  res.t = t;
+  const double T = options.period_factor * t.maxCoeff();
+  const double gamma = options.abscissa + options.damping / (2.0 * T);
+  res.half_period = T;
+  res.abscissa = gamma;
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double alias = std::exp(-options.damping) / (1.0 - std::exp(-options.damping));
+  std::vector<cd> values;
+  int n = options.min_terms;
+  for (;;) {
+    for (int k = static_cast<int>(values.size()); k <= n; ++k) {
+      check_interrupt_every(static_cast<std::size_t>(k), 4096);
+      values.push_back(F(cd(gamma, k * kPi / T)));
+    }
+    res.f.resize(t.size());
+    res.error_estimate.resize(t.size());
+    double fmax = 0.0;
+    bool finite = true;
+    for (Eigen::Index i = 0; i < t.size(); ++i) {
+      const double theta = kPi * t(i) / T;
+      cd sum = 0.0, z = 1.0;
+      const cd w = std::polar(1.0, theta);
+      double half = 0.0, mag = 0.5 * std::abs(values[0]);
+      for (int k = 1; k <= n; ++k) {
+        // The phase is re-anchored every 256 terms so that the product's rounding does not build up.
+        z = (k % 256 == 0) ? std::polar(1.0, theta * k) : z * w;
+        sum += values[static_cast<std::size_t>(k)] * z;
+        mag += std::abs(values[static_cast<std::size_t>(k)]);
+        if (k == n / 2) half = sum.real();
+      }
+      const double scale = std::exp(gamma * t(i)) / T, base = 0.5 * values[0].real();
+      res.f(i) = scale * (base + sum.real());
+      res.error_estimate(i) = scale * (std::abs(sum.real() - half) + 4.0 * eps * mag);
+      finite = finite && std::isfinite(res.f(i)) && std::isfinite(res.error_estimate(i));
+      if (std::isfinite(res.f(i))) fmax = std::max(fmax, std::abs(res.f(i)));
+    }
+    double emax = 0.0;
+    for (Eigen::Index i = 0; i < t.size(); ++i) {
+      res.error_estimate(i) += fmax * alias * std::exp(options.abscissa * t(i));
+      emax = std::max(emax, res.error_estimate(i));
+    }
+    res.terms = n;
+    res.success = finite && emax <= options.tol * std::max(1.0, fmax);
+    if (res.success || n >= options.max_terms || !finite) {
+      res.message = std::string(res.success ? "converged" : "accuracy not assured") + " with " +
+                    std::to_string(n) + " terms: estimated error " + detail::format_double(emax);
+      return res;
+    }
+    n = std::min(2 * n, options.max_terms);
+  }
+}
+
 FoRational::FoRational(Eigen::VectorXd num_coef, Eigen::VectorXd num_exp, Eigen::VectorXd den_coef,
                        Eigen::VectorXd den_exp, int s_power)
     : b_(std::move(num_coef)), beta_(std::move(num_exp)), a_(std::move(den_coef)),

@@ -231,13 +231,21 @@ class FeedbackLoop:
             Times >= 0, or a final time (500 points from 0); default ten times the delay plus a
             crossover period.
         nodes : int
-            de Hoog terms (0: default 24).
+            de Hoog terms of the delay-free pieces (0: default 24).
         tol : float
             success when the error estimate is <= tol * max(1, max |y|).
 
         Returns
         -------
         LoopStepResponse
+
+        Notes
+        -----
+        With a delay ``Ld`` in the loop and a stable delay-free loop, ``1 / (1 + L)`` is split into
+        delay-free closed-loop pieces shifted exactly by multiples of ``Ld`` (de Hoog) and a smooth
+        remainder inverted by one Fourier series over the whole horizon (Dubner & Abate 1968,
+        Durbin 1974), so the accuracy holds on long horizons (about 1e-7 at 440 s on the issue's
+        12.8 e^{-s}/(16.7 s^0.5 + 1) with its FO-PI).
         """
         if timepts is None:
             t = self._default_times()
@@ -330,11 +338,15 @@ class MimoLoopStepResponse:
 
     Attributes
     ----------
+    signal : str
+        ``"reference"`` or ``"disturbance"``: what column j of the matrix is a unit step of.
     time : ndarray
     outputs : ndarray, shape (n, n, ntimes)
-        ``outputs[i, j]``: output i for a unit step on reference j (off-diagonal: interactions).
+        ``outputs[i, j]``: output i for a unit step on reference j, or of load disturbance at plant
+        input j (off-diagonal: interactions).
     inputs : ndarray, shape (n, n, ntimes)
-        Plant inputs (after the decoupler), laid out as ``outputs``.
+        Plant inputs from the controllers (after the decoupler, before the disturbance is added),
+        laid out as ``outputs``.
     output_error, input_error : ndarray
         de Hoog error estimates, shaped like the signals.
     success, message
@@ -344,6 +356,7 @@ class MimoLoopStepResponse:
     """
 
     def __init__(self, r, n):
+        self.signal = r.signal.name
         self.time = np.asarray(r.time)
         shape = (n, n, self.time.size) if r.success or np.size(r.outputs) else (n, n, 0)
         self.outputs = np.asarray(r.outputs).reshape(shape)
@@ -357,7 +370,8 @@ class MimoLoopStepResponse:
         return iter((self.time, self.outputs))
 
     def plot(self, ax=None, **kwargs):
-        """An n x n grid of axes, panel (i, j) the response of output i to reference j."""
+        """An n x n grid of axes, panel (i, j) the response of output i to step j (reference j,
+        or the load disturbance at plant input j)."""
         n = self.outputs.shape[0]
         if ax is None:
             _, ax = _plt().subplots(n, n, sharex=True, squeeze=False)
@@ -365,7 +379,8 @@ class MimoLoopStepResponse:
             for j in range(n):
                 a = ax[i][j]
                 a.plot(self.time, self.outputs[i, j], **kwargs)
-                a.set_title(f"r{j + 1} -> y{i + 1}" + ("" if i == j else " (interaction)"), fontsize=9)
+                src = f"r{j + 1}" if self.signal == "reference" else f"d{j + 1}"
+                a.set_title(f"{src} -> y{i + 1}" + ("" if i == j else " (interaction)"), fontsize=9)
                 a.grid(True, alpha=0.3)
         for j in range(n):
             ax[n - 1][j].set_xlabel("Time (s)")
@@ -407,20 +422,37 @@ class MimoFeedbackLoop:
         :meth:`FeedbackLoop.stability`)."""
         return self._c.stability()
 
-    def step_response(self, timepts, nodes=0, tol=1e-6):
-        """Every reference step to every output and plant input (:class:`MimoLoopStepResponse`).
+    def step_response(self, timepts, nodes=0, tol=1e-6, *, signal="reference"):
+        """Every unit step to every output and plant input (:class:`MimoLoopStepResponse`).
 
         Parameters
         ----------
         timepts : array_like or float
             Times >= 0, or a final time (500 points from 0).
+        nodes : int
+            de Hoog terms (0: default 24).
+        tol : float
+            success when the error estimate is <= tol * max(1, max |signal|).
+        signal : {"reference", "disturbance"}
+            Column j is a unit step on reference j (outputs ``T / s``, plant inputs
+            ``D K S / s``) or a unit load disturbance added at plant input j (outputs
+            ``S P / s``, plant inputs ``-D K S P / s``), as :meth:`FeedbackLoop.step_response`.
+
+        Examples
+        --------
+        >>> P = fracpp.TfMatrix([["exp(-s)/(s + 1)", "0"], ["0.2/(s + 1)", "exp(-s)/(s + 1)"]])
+        >>> pi = fracpp.control.fopi(0.5, 0.4, 1.0)
+        >>> loop = fracpp.control.feedback_loop(P, [pi, pi])
+        >>> r = loop.step_response(np.linspace(0, 30, 61), signal="disturbance")
+        >>> r.outputs.shape
+        (2, 2, 61)
         """
         t = np.asarray(timepts, dtype=float)
         if t.ndim == 0:
             t = np.linspace(0.0, real(float(t), "timepts"), 500)
         t = vector(t, "timepts")
-        return MimoLoopStepResponse(self._c.step_response(t, integer(nodes, "nodes", 0), real(tol, "tol")),
-                                    self.size)
+        r = self._c.step_response(t, _signal(signal), integer(nodes, "nodes", 0), real(tol, "tol"))
+        return MimoLoopStepResponse(r, self.size)
 
 
 def _is_matrix(G):

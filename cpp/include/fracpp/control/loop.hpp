@@ -6,8 +6,8 @@
 /// With a delay the closed loop T = L / (1 + L), L = C G, has a quasi-polynomial denominator and
 /// is no Fotf, so everything here is computed from pointwise evaluation: the sensitivities,
 /// their peaks, the margins, the Nyquist count of the closed-loop poles in Re s > 0 (argument
-/// principle on 1 + L(s)) and the time responses (de Hoog's inversion on a vertical line, which,
-/// unlike the Talbot contour, tolerates e^{-Ls}).
+/// principle on 1 + L(s)) and the time responses (inversions on a vertical line, de Hoog's and a
+/// plain Fourier series, which, unlike the Talbot contour, tolerate e^{-Ls}).
 
 #include <complex>
 #include <functional>
@@ -173,15 +173,21 @@ class FeedbackLoop {
   LoopStability stability() const;
 
   /// Closed-loop step response to a unit set-point step (y = T/s, u = CS/s) or load-disturbance
-  /// step at the plant input (y = GS/s, u = -T/s) at times t >= 0, by de Hoog's method on the
-  /// line Re s = gamma > 0 (lti/laplace.hpp, `nodes` terms, 0 = default). With a loop delay Ld
-  /// the factor 1 / (1 + L) is expanded as sum_{n < 4} (-L0)^n e^{-n Ld s} plus the remainder, so
-  /// each of the first terms is a delay-free transform shifted exactly (the response's kinks at
-  /// t = n Ld are placed exactly, where a Fourier-series inversion would smear them, and y(t) = 0
-  /// exactly before Ld); the error estimates are the terms' estimates summed. Stability is
-  /// checked first: an unstable or undecided loop gives success = false with the reason and
-  /// empty signals. Throws std::invalid_argument for bad times and std::domain_error for an
-  /// improper loop.
+  /// step at the plant input (y = GS/s, u = -T/s) at times t >= 0. Each response is
+  /// e^{-tau s} N0 / ((1 + L) s) with N0 delay-free. With a loop delay Ld and a stable delay-free
+  /// loop (S0 = 1 / (1 + L0), T0 = L0 S0; plant a Fotf), Y = T0 (1 - e^{-Ld s}) satisfies
+  /// 1 - Y = S0 (1 + L), so 1 / (1 + L) = S0 sum_{n < 6} Y^n + Y^6 / (1 + L): the first terms,
+  /// expanded binomially, are bounded delay-free transforms shifted exactly by tau + j Ld (the
+  /// response's kinks placed exactly, y(t) = 0 exactly before tau), inverted by de Hoog's method
+  /// (lti/laplace.hpp, `nodes` terms, 0 = default); the remainder, six orders of T0's roll-off
+  /// smoother at every kink, by one trapezoidal Fourier series on the Bromwich line over the whole
+  /// horizon (invert_laplace_fourier: Dubner & Abate 1968, Durbin 1974; thousands of terms, no
+  /// growth of its error with t). Without a delay (or with a FotfSum plant or an unstable
+  /// delay-free loop) the expansion is in (-L0 e^{-Ld s})^n, n < 4, all by de Hoog, whose error
+  /// grows with t (about 4 t / Ld kinks per period). The error estimates are the parts'
+  /// estimates summed. Stability is checked first: an unstable or undecided loop gives success =
+  /// false with the reason and empty signals. Throws std::invalid_argument for bad times and
+  /// std::domain_error for an improper loop.
   LoopResponse step_response(const Eigen::Ref<const Eigen::VectorXd>& t, LoopSignal signal = LoopSignal::reference,
                              int nodes = 0, double tol = 1e-6) const;
 
@@ -199,13 +205,16 @@ class FeedbackLoop {
 /// det(I + L(s)) on LoopStability's contour.
 using MimoStability = LoopStability;
 
-/// The step-response matrix of a decentralized loop: unit reference steps, one per loop.
+/// The step-response matrix of a decentralized loop: unit steps on each reference (signal
+/// reference) or of load disturbance at each plant input (signal disturbance), one at a time.
 struct MimoLoopResponse {
+  LoopSignal signal = LoopSignal::reference;
   Eigen::VectorXd time;
-  /// n x n traces of y, row i * n + j: output i for a unit step on reference j (off-diagonal
-  /// rows are the interactions); one column per time.
+  /// n x n traces of y, row i * n + j: output i for a unit step on reference j (or on the
+  /// disturbance at plant input j); off-diagonal rows are the interactions; one column per time.
   Eigen::MatrixXd outputs;
-  /// Plant inputs (after the decoupler), laid out as outputs: input i for reference j.
+  /// Plant inputs from the controllers (after the decoupler, before the disturbance is added),
+  /// laid out as outputs: input i for step j.
   Eigen::MatrixXd inputs;
   Eigen::MatrixXd output_error, input_error;  ///< de Hoog estimates, shaped like the signals
   bool success = false;
@@ -232,10 +241,12 @@ class MimoFeedbackLoop {
   /// a first-sheet pole in Re s > 0 gives success = false (the count of a matrix's unstable
   /// poles needs its McMillan form). Throws std::domain_error when an element of L is improper.
   MimoStability stability() const;
-  /// Every reference step to every output and plant input, by de Hoog on each element of T / s
-  /// and D K S / s (lti/laplace.hpp), after the stability check (unstable or undecided: success
-  /// = false, empty signals).
-  MimoLoopResponse step_response(const Eigen::Ref<const Eigen::VectorXd>& t, int nodes = 0, double tol = 1e-6) const;
+  /// Every unit step to every output and controller-side plant input, by de Hoog on each element
+  /// (lti/laplace.hpp), after the stability check (unstable or undecided: success = false, empty
+  /// signals). signal reference: outputs T / s, inputs D K S / s; signal disturbance (a unit step
+  /// d_j added at plant input j, u = D K e + d): outputs S P / s, inputs -D K S P / s (column j).
+  MimoLoopResponse step_response(const Eigen::Ref<const Eigen::VectorXd>& t, LoopSignal signal = LoopSignal::reference,
+                                 int nodes = 0, double tol = 1e-6) const;
 
  private:
   Eigen::MatrixXcd loop_parts(std::complex<double> s, Eigen::MatrixXcd* dk) const;

@@ -65,6 +65,42 @@ InverseLaplaceResult invert_laplace(const LaplaceFunction& F, const Eigen::Ref<c
                                     const std::vector<std::complex<double>>& poles = {},
                                     const InverseLaplaceOptions& options = {});
 
+/// Options of invert_laplace_fourier(); see there.
+struct FourierInversionOptions {
+  double abscissa = 0.0;       ///< a: Re s above every singularity of F
+  double damping = 32.0;       ///< 2 (gamma - a) T: the aliased copies are damped by e^{-damping}
+  double period_factor = 4.0;  ///< T = period_factor * max t (half period of the series)
+  int min_terms = 4096;        ///< first N; doubled until the estimate meets tol
+  int max_terms = 131072;      ///< last N tried
+  double tol = 1e-8;           ///< success when the error estimate is <= tol * max(1, max |f|)
+};
+
+/// Samples and error estimate of invert_laplace_fourier().
+struct FourierInversion {
+  Eigen::VectorXd t, f, error_estimate;
+  int terms = 0;             ///< N of the returned sums
+  double abscissa = 0.0;     ///< gamma, the line of the series
+  double half_period = 0.0;  ///< T
+  bool success = false;
+  std::string message;
+};
+
+/// Inverse Laplace transform by the plain trapezoidal rule on the Bromwich line Re s = gamma, one
+/// Fourier series for all t (Dubner & Abate 1968, J. ACM 15, eq. (14); Durbin 1974, Comput. J. 17,
+/// eq. (15)):
+///   f(t) ~ (e^{gamma t} / T) [F(gamma) / 2 + sum_{k=1}^{N} Re(F(gamma + i k pi / T) e^{i k pi t / T})],
+/// with T = period_factor max t and gamma = a + damping / (2 T). Poisson summation gives its error
+/// exactly as the aliased copies sum_{n >= 1} e^{-2 n gamma T} f(t + 2 n T) (bounded here by
+/// max |f| e^{-damping} e^{a t} / (1 - e^{-damping})) plus the truncation of the series; unlike
+/// de Hoog's method (period 4 t per point, a few dozen terms) it needs no analyticity in t, only a
+/// decay of |F| along the line, so it suits transforms that are smooth in t but have many
+/// non-analytic points (the delay kinks of a closed loop), with N in the thousands: N doubles from
+/// min_terms until the estimate |f_N - f_{N/2}| + aliasing bound + rounding (e^{gamma t} eps
+/// sum |F_k| / T) meets tol. F must satisfy F(conj s) = conj F(s). Throws std::invalid_argument for
+/// bad t (each > 0 and finite) or options.
+FourierInversion invert_laplace_fourier(const LaplaceFunction& F, const Eigen::Ref<const Eigen::VectorXd>& t,
+                                        const FourierInversionOptions& options = {});
+
 /// The fractional-order rational function
 ///   F(s) = (sum_i b_i s^beta_i) / (s^k sum_j a_j s^alpha_j)
 /// (k = s_power: 0 for an impulse response, 1 for a step response), evaluated without

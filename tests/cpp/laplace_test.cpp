@@ -208,3 +208,49 @@ TEST(InverseLaplace, TripleRealPoleStep) {
   }
 }
 }  // namespace
+
+TEST(InverseLaplaceFourier, DelayedThirdOrderStepMatchesClosedForm) {
+  // e^{-s} / (s (s + 1)^3): f(t) = 1 - e^{-u} (1 + u + u^2 / 2), u = t - 1 > 0, and 0 before; the
+  // kink at t = 1 (f ~ u^3 / 6) is what a Fourier series on the Bromwich line has to resolve.
+  const Eigen::VectorXd t = grid(0.05, 30.0, 120);
+  const fracpp::FourierInversion r = fracpp::invert_laplace_fourier(
+      [](cd s) { return std::exp(-s) / (s * std::pow(s + 1.0, 3)); }, t);
+  ASSERT_TRUE(r.success) << r.message;
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    const double u = t(i) - 1.0;
+    const double f = u > 0.0 ? 1.0 - std::exp(-u) * (1.0 + u + 0.5 * u * u) : 0.0;
+    EXPECT_NEAR(r.f(i), f, 1e-8) << t(i);
+    EXPECT_LE(std::abs(r.f(i) - f), r.error_estimate(i) + 1e-12) << t(i);
+  }
+  EXPECT_DOUBLE_EQ(r.half_period, 4.0 * 30.0);
+  EXPECT_DOUBLE_EQ(r.abscissa, 32.0 / (2.0 * 120.0));
+}
+
+TEST(InverseLaplaceFourier, EstimateBoundsTheErrorWhenTooFewTerms) {
+  // e^{-s} / (s (s + 1)): f = 1 - e^{-(t - 1)} after 1, a kink of f' (terms fall like k^-2): 512
+  // terms are not enough for 1e-8, and the estimate says so and still bounds the error.
+  const Eigen::VectorXd t = grid(0.1, 20.0, 60);
+  fracpp::FourierInversionOptions opt;
+  opt.min_terms = opt.max_terms = 512;
+  const fracpp::FourierInversion r =
+      fracpp::invert_laplace_fourier([](cd s) { return std::exp(-s) / (s * (s + 1.0)); }, t, opt);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.terms, 512);
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    const double f = t(i) > 1.0 ? 1.0 - std::exp(-(t(i) - 1.0)) : 0.0;
+    EXPECT_LE(std::abs(r.f(i) - f), r.error_estimate(i)) << t(i);
+  }
+}
+
+TEST(InverseLaplaceFourier, RejectsBadInput) {
+  auto F = [](cd s) { return 1.0 / (s + 1.0); };
+  EXPECT_THROW(fracpp::invert_laplace_fourier(F, vec({1.0, 0.0})), std::invalid_argument);
+  fracpp::FourierInversionOptions opt;
+  opt.damping = 0.5;
+  EXPECT_THROW(fracpp::invert_laplace_fourier(F, vec({1.0}), opt), std::domain_error);
+  opt = {};
+  opt.min_terms = 8;
+  opt.max_terms = 4;
+  EXPECT_THROW(fracpp::invert_laplace_fourier(F, vec({1.0}), opt), std::invalid_argument);
+  EXPECT_THROW(fracpp::invert_laplace_fourier(nullptr, vec({1.0})), std::invalid_argument);
+}

@@ -287,12 +287,21 @@ FourierInversion invert_laplace_fourier(const LaplaceFunction& F, const Eigen::R
   const double eps = std::numeric_limits<double>::epsilon();
   const double alias = std::exp(-options.damping) / (1.0 - std::exp(-options.damping));
   std::vector<cd> values;
+  std::vector<double> partial;  // Re of the partial sums S_M, M in [N/2, N]
   int n = options.min_terms;
   for (;;) {
     for (int k = static_cast<int>(values.size()); k <= n; ++k) {
       check_interrupt_every(static_cast<std::size_t>(k), 4096);
       values.push_back(F(cd(gamma, k * kPi / T)));
     }
+    // Tail bound without cancellation: |F| on the line falling like k^-p beyond N (p from the
+    // largest |F_k| on [N/4, N/2] and on [N/2, N]) gives sum_{k > N} |F_k| <= max |F_k| N / (p - 1).
+    double a1 = 0.0, a2 = 0.0;
+    for (int k = n / 4; k <= n; ++k) {
+      (k < n / 2 ? a1 : a2) = std::max(k < n / 2 ? a1 : a2, std::abs(values[static_cast<std::size_t>(k)]));
+    }
+    const double p = a2 > 0.0 ? std::log2(a1 / a2) : std::numeric_limits<double>::infinity();
+    const double tail = a2 == 0.0 ? 0.0 : (p > 1.05 ? a2 * n / (p - 1.0) : std::numeric_limits<double>::infinity());
     res.f.resize(t.size());
     res.error_estimate.resize(t.size());
     double fmax = 0.0;
@@ -301,17 +310,23 @@ FourierInversion invert_laplace_fourier(const LaplaceFunction& F, const Eigen::R
       const double theta = kPi * t(i) / T;
       cd sum = 0.0, z = 1.0;
       const cd w = std::polar(1.0, theta);
-      double half = 0.0, mag = 0.5 * std::abs(values[0]);
+      double mag = 0.5 * std::abs(values[0]);
+      partial.clear();
       for (int k = 1; k <= n; ++k) {
         // The phase is re-anchored every 256 terms so that the product's rounding does not build up.
         z = (k % 256 == 0) ? std::polar(1.0, theta * k) : z * w;
         sum += values[static_cast<std::size_t>(k)] * z;
         mag += std::abs(values[static_cast<std::size_t>(k)]);
-        if (k == n / 2) half = sum.real();
+        if (k >= n / 2) partial.push_back(sum.real());
       }
+      // The partial sums of an oscillating tail swing around the limit with the tail's size, which
+      // is larger in [N/2, N] than after N: their largest distance from S_N bounds |S_inf - S_N|
+      // (S_N - S_{N/2} alone can be small by phase where the error is not).
+      double swing = 0.0;
+      for (double p : partial) swing = std::max(swing, std::abs(p - sum.real()));
       const double scale = std::exp(gamma * t(i)) / T, base = 0.5 * values[0].real();
       res.f(i) = scale * (base + sum.real());
-      res.error_estimate(i) = scale * (std::abs(sum.real() - half) + 4.0 * eps * mag);
+      res.error_estimate(i) = scale * (swing + tail + 4.0 * eps * mag);
       finite = finite && std::isfinite(res.f(i)) && std::isfinite(res.error_estimate(i));
       if (std::isfinite(res.f(i))) fmax = std::max(fmax, std::abs(res.f(i)));
     }

@@ -95,8 +95,11 @@ struct FourierInversion {
 /// de Hoog's method (period 4 t per point, a few dozen terms) it needs no analyticity in t, only a
 /// decay of |F| along the line, so it suits transforms that are smooth in t but have many
 /// non-analytic points (the delay kinks of a closed loop), with N in the thousands: N doubles from
-/// min_terms until the estimate |f_N - f_{N/2}| + aliasing bound + rounding (e^{gamma t} eps
-/// sum |F_k| / T) meets tol. F must satisfy F(conj s) = conj F(s). Throws std::invalid_argument for
+/// min_terms until the estimate meets tol: max_{N/2 <= M <= N} |f_M - f_N| (the swing of the
+/// partial sums, which an oscillating tail makes about as large as the truncation error) plus
+/// the tail bound e^{gamma t} max_{N/2 <= k <= N} |F_k| N / ((p - 1) T), p the decay exponent of
+/// |F_k| read from [N/4, N/2] against [N/2, N] (infinite for p <= 1.05: no estimate), plus the
+/// aliasing bound, plus rounding (e^{gamma t} eps sum |F_k| / T). F must satisfy F(conj s) = conj F(s). Throws std::invalid_argument for
 /// bad t (each > 0 and finite) or options.
 FourierInversion invert_laplace_fourier(const LaplaceFunction& F, const Eigen::Ref<const Eigen::VectorXd>& t,
                                         const FourierInversionOptions& options = {});

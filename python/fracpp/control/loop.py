@@ -3,8 +3,9 @@
 Unity negative feedback ``u = C (r - y)``, ``y = G (u + d)``. With a delay in the loop the
 closed loop is no finite transfer function, so everything is computed by evaluation in C++
 (``fracpp::control::FeedbackLoop``): the sensitivities, Ms and Mt, the margins, the Nyquist
-count of the closed-loop poles in Re s > 0 and the step responses (de Hoog's inverse Laplace
-transform on a vertical line, which tolerates the delay).
+count of the closed-loop poles in Re s > 0 and the step responses (inverse Laplace transforms on
+a vertical line, which tolerate the delay: delay-free closed-loop pieces shifted exactly by de
+Hoog's method plus a Fourier-series remainder, see :meth:`FeedbackLoop.step_response`).
 
 >>> import fracpp
 >>> G = fracpp.tf("12.8 exp(-s)/(16.7 s^0.5 + 1)")

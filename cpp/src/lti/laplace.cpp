@@ -287,15 +287,16 @@ FourierInversion invert_laplace_fourier(const LaplaceFunction& F, const Eigen::R
   const double eps = std::numeric_limits<double>::epsilon();
   const double alias = std::exp(-options.damping) / (1.0 - std::exp(-options.damping));
   std::vector<cd> values;
-  // Per time: the running sum S_N (extended when N doubles) and sum |F_k|.
-  std::vector<cd> sums(static_cast<std::size_t>(t.size()), cd(0.0));
-  std::vector<double> mags(static_cast<std::size_t>(t.size()), 0.0);
+  // Per time: the running sum Re S_N (extended when N doubles); mag = sum |F_k| (any t).
+  std::vector<double> sums(static_cast<std::size_t>(t.size()), 0.0);
+  double mag = 0.0;
   int done = 0;  // terms already in sums
   int n = options.min_terms;
   for (;;) {
     for (int k = static_cast<int>(values.size()); k <= n; ++k) {
       check_interrupt_every(static_cast<std::size_t>(k), 4096);
       values.push_back(F(cd(gamma, k * kPi / T)));
+      mag += (k == 0 ? 0.5 : 1.0) * std::abs(values.back());
     }
     // Tail bound without cancellation: |F| on the line falling like k^-p beyond N (p from the
     // largest |F_k| on [N/4, N/2] and on [N/2, N]) gives sum_{k > N} |F_k| <= max |F_k| N / (p - 1).
@@ -312,31 +313,30 @@ FourierInversion invert_laplace_fourier(const LaplaceFunction& F, const Eigen::R
     for (Eigen::Index i = 0; i < t.size(); ++i) {
       const auto ui = static_cast<std::size_t>(i);
       const double theta = kPi * t(i) / T;
-      cd sum = sums[ui], z = std::polar(1.0, theta * done);
+      double sum = sums[ui];
+      cd z = std::polar(1.0, theta * done);
       const cd w = std::polar(1.0, theta);
-      double mag = mags[ui];
       // The partial sums of an oscillating tail swing around the limit with the tail's size, which
       // is larger in [N/2, N] than after N: their largest distance from S_N bounds |S_inf - S_N|
       // (S_N - S_{N/2} alone can be small by phase where the error is not). After a doubling the
       // new terms are exactly that range.
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      if (done >= n / 2) lo = hi = sum.real();
+      if (done >= n / 2) lo = hi = sum;
       for (int k = done + 1; k <= n; ++k) {
         // The phase is re-anchored every 256 terms so that the product's rounding does not build up.
         z = (k % 256 == 0) ? std::polar(1.0, theta * k) : z * w;
-        sum += values[static_cast<std::size_t>(k)] * z;
-        mag += std::abs(values[static_cast<std::size_t>(k)]);
+        const cd& v = values[static_cast<std::size_t>(k)];
+        sum += v.real() * z.real() - v.imag() * z.imag();
         if (k >= n / 2) {
-          lo = std::min(lo, sum.real());
-          hi = std::max(hi, sum.real());
+          lo = std::min(lo, sum);
+          hi = std::max(hi, sum);
         }
       }
       sums[ui] = sum;
-      mags[ui] = mag;
-      const double swing = std::max(hi - sum.real(), sum.real() - lo);
+      const double swing = std::max(hi - sum, sum - lo);
       const double scale = std::exp(gamma * t(i)) / T, base = 0.5 * values[0].real();
-      res.f(i) = scale * (base + sum.real());
-      res.error_estimate(i) = scale * (swing + tail + 4.0 * eps * (mag + 0.5 * std::abs(values[0])));
+      res.f(i) = scale * (base + sum);
+      res.error_estimate(i) = scale * (swing + tail + 4.0 * eps * mag);
       finite = finite && std::isfinite(res.f(i)) && std::isfinite(res.error_estimate(i));
       if (std::isfinite(res.f(i))) fmax = std::max(fmax, std::abs(res.f(i)));
     }

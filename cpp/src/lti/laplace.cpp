@@ -266,6 +266,97 @@ InverseLaplaceResult invert_laplace(const LaplaceFunction& F, const Eigen::Ref<c
   return run(F, t, method, ps, options, 0.0);
 }
 
+FourierInversion invert_laplace_fourier(const LaplaceFunction& F, const Eigen::Ref<const Eigen::VectorXd>& t,
+                                        const FourierInversionOptions& options) {
+  if (!F) throw std::invalid_argument("F must be a callable");
+  check_times(t, false);
+  require_finite(options.abscissa, "abscissa");
+  require_in_range(options.damping, 1.0, 700.0, "damping");
+  require_in_range(options.period_factor, 1.0, 1e6, "period_factor");
+  if (options.min_terms < 2 || options.max_terms < options.min_terms || options.max_terms > (1 << 24)) {
+    throw std::invalid_argument("terms must satisfy 2 <= min_terms <= max_terms <= 2^24, got " +
+                                std::to_string(options.min_terms) + " and " + std::to_string(options.max_terms));
+  }
+  require_positive(options.tol, "tol");
+  FourierInversion res;
+  res.t = t;
+  const double T = options.period_factor * t.maxCoeff();
+  const double gamma = options.abscissa + options.damping / (2.0 * T);
+  res.half_period = T;
+  res.abscissa = gamma;
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double alias = std::exp(-options.damping) / (1.0 - std::exp(-options.damping));
+  std::vector<cd> values;
+  // Per time: the running sum Re S_N (extended when N doubles); mag = sum |F_k| (any t).
+  std::vector<double> sums(static_cast<std::size_t>(t.size()), 0.0);
+  double mag = 0.0;
+  int done = 0;  // terms already in sums
+  int n = options.min_terms;
+  for (;;) {
+    for (int k = static_cast<int>(values.size()); k <= n; ++k) {
+      check_interrupt_every(static_cast<std::size_t>(k), 4096);
+      values.push_back(F(cd(gamma, k * kPi / T)));
+      mag += (k == 0 ? 0.5 : 1.0) * std::abs(values.back());
+    }
+    // Tail bound without cancellation: |F| on the line falling like k^-p beyond N (p from the
+    // largest |F_k| on [N/4, N/2] and on [N/2, N]) gives sum_{k > N} |F_k| <= max |F_k| N / (p - 1).
+    double a1 = 0.0, a2 = 0.0;
+    for (int k = n / 4; k <= n; ++k) {
+      (k < n / 2 ? a1 : a2) = std::max(k < n / 2 ? a1 : a2, std::abs(values[static_cast<std::size_t>(k)]));
+    }
+    const double p = a2 > 0.0 ? std::log2(a1 / a2) : std::numeric_limits<double>::infinity();
+    const double tail = a2 == 0.0 ? 0.0 : (p > 1.05 ? a2 * n / (p - 1.0) : std::numeric_limits<double>::infinity());
+    res.f.resize(t.size());
+    res.error_estimate.resize(t.size());
+    double fmax = 0.0;
+    bool finite = true;
+    for (Eigen::Index i = 0; i < t.size(); ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const double theta = kPi * t(i) / T;
+      double sum = sums[ui];
+      cd z = std::polar(1.0, theta * done);
+      const cd w = std::polar(1.0, theta);
+      // The partial sums of an oscillating tail swing around the limit with the tail's size, which
+      // is larger in [N/2, N] than after N: their largest distance from S_N bounds |S_inf - S_N|
+      // (S_N - S_{N/2} alone can be small by phase where the error is not). After a doubling the
+      // new terms are exactly that range.
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      if (done >= n / 2) lo = hi = sum;
+      for (int k = done + 1; k <= n; ++k) {
+        // The phase is re-anchored every 256 terms so that the product's rounding does not build up.
+        z = (k % 256 == 0) ? std::polar(1.0, theta * k) : z * w;
+        const cd& v = values[static_cast<std::size_t>(k)];
+        sum += v.real() * z.real() - v.imag() * z.imag();
+        if (k >= n / 2) {
+          lo = std::min(lo, sum);
+          hi = std::max(hi, sum);
+        }
+      }
+      sums[ui] = sum;
+      const double swing = std::max(hi - sum, sum - lo);
+      const double scale = std::exp(gamma * t(i)) / T, base = 0.5 * values[0].real();
+      res.f(i) = scale * (base + sum);
+      res.error_estimate(i) = scale * (swing + tail + 4.0 * eps * mag);
+      finite = finite && std::isfinite(res.f(i)) && std::isfinite(res.error_estimate(i));
+      if (std::isfinite(res.f(i))) fmax = std::max(fmax, std::abs(res.f(i)));
+    }
+    done = n;
+    double emax = 0.0;
+    for (Eigen::Index i = 0; i < t.size(); ++i) {
+      res.error_estimate(i) += fmax * alias * std::exp(options.abscissa * t(i));
+      emax = std::max(emax, res.error_estimate(i));
+    }
+    res.terms = n;
+    res.success = finite && emax <= options.tol * std::max(1.0, fmax);
+    if (res.success || n >= options.max_terms || !finite) {
+      res.message = std::string(res.success ? "converged" : "accuracy not assured") + " with " +
+                    std::to_string(n) + " terms: estimated error " + detail::format_double(emax);
+      return res;
+    }
+    n = std::min(2 * n, options.max_terms);
+  }
+}
+
 FoRational::FoRational(Eigen::VectorXd num_coef, Eigen::VectorXd num_exp, Eigen::VectorXd den_coef,
                        Eigen::VectorXd den_exp, int s_power)
     : b_(std::move(num_coef)), beta_(std::move(num_exp)), a_(std::move(den_coef)),

@@ -1,0 +1,612 @@
+#include "fracpp/control/mpc.hpp"
+
+#include <nlopt.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "format.hpp"
+
+namespace fracpp::control {
+
+using text::fmt;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Eigen::VectorXd sized_or_default(const Eigen::VectorXd& v, Eigen::Index n, double fill, const char* name) {
+  if (v.size() == 0) return Eigen::VectorXd::Constant(n, fill);
+  if (v.size() != n) {
+    throw std::invalid_argument(std::string(name) + " must have " + std::to_string(n) + " entries, got " +
+                                std::to_string(v.size()));
+  }
+  return v;
+}
+
+void require_weights(const Eigen::VectorXd& w, const char* name) {
+  for (Eigen::Index i = 0; i < w.size(); ++i) {
+    if (!(std::isfinite(w(i)) && w(i) >= 0.0)) {
+      throw std::invalid_argument(std::string(name) + " must be finite and >= 0, got " + fmt(w(i)) + " at " +
+                                  std::to_string(i));
+    }
+  }
+}
+
+void require_bounds(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const char* lo_name, const char* hi_name) {
+  for (Eigen::Index i = 0; i < lo.size(); ++i) {
+    if (std::isnan(lo(i)) || lo(i) == kInf) {
+      throw std::invalid_argument(std::string(lo_name) + " must be a number < inf, got " + fmt(lo(i)));
+    }
+    if (std::isnan(hi(i)) || hi(i) == -kInf) {
+      throw std::invalid_argument(std::string(hi_name) + " must be a number > -inf, got " + fmt(hi(i)));
+    }
+    if (lo(i) > hi(i)) {
+      throw std::invalid_argument(std::string(lo_name) + " must be <= " + hi_name + ", got " + fmt(lo(i)) + " > " +
+                                  fmt(hi(i)) + " on channel " + std::to_string(i));
+    }
+  }
+}
+
+// Smallest eigenvalue relative to the largest, of a symmetric matrix (construction only).
+void require_positive_definite(const Eigen::MatrixXd& H, const char* what) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H, Eigen::EigenvaluesOnly);
+  const double lo = es.eigenvalues().minCoeff(), hi = es.eigenvalues().maxCoeff();
+  if (!(hi > 0.0 && lo > 1e-12 * hi)) {
+    throw std::invalid_argument(std::string("wy, wu, wdu: the Hessian of the condensed cost") + what +
+                                " is not positive definite (eigenvalues in [" + fmt(lo) + ", " + fmt(hi) +
+                                "]); give wdu > 0 or wu > 0, or outputs that see every move");
+  }
+}
+
+}  // namespace
+
+struct Mpc::Callbacks {
+  static double objective(unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<Mpc*>(data);
+    ++self->evaluations_;
+    const Eigen::Map<const Eigen::VectorXd> xs(x, n);
+    self->z_ = xs.cwiseQuotient(self->scale_);
+    const double f = self->cost_and_gradient(self->z_.data(), grad ? self->gs_.data() : nullptr);
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = self->gs_.cwiseQuotient(self->scale_);
+    return f;
+  }
+  static void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<Mpc*>(data);
+    const Eigen::Map<const Eigen::VectorXd> xs(x, n);
+    self->z_ = xs.cwiseQuotient(self->scale_);
+    self->constraints(result, self->z_.data(), grad);
+    if (grad) {
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(grad, m, n);
+      J = J * self->scale_.cwiseInverse().asDiagonal();
+    }
+  }
+};
+
+Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_(options) {
+  model_.validate();
+  split_ = model_.input_map == MpcInputMap::split_sign;
+  n_ = model_.n_states();
+  m_ = model_.n_inputs();
+  ny_ = model_.n_outputs();
+  nv_ = model_.B.cols();
+  if (opt_.Np < 1) throw std::invalid_argument("Np must be >= 1, got " + std::to_string(opt_.Np));
+  if (opt_.Nu < 1 || opt_.Nu > opt_.Np) {
+    throw std::invalid_argument("Nu must be in [1, Np = " + std::to_string(opt_.Np) + "], got " +
+                                std::to_string(opt_.Nu));
+  }
+  Np_ = opt_.Np;
+  Nu_ = opt_.Nu;
+  nu_ = Nu_ * m_;
+  opt_.wy = sized_or_default(opt_.wy, ny_, 1.0, "wy");
+  opt_.wu = sized_or_default(opt_.wu, m_, 0.0, "wu");
+  opt_.wdu = sized_or_default(opt_.wdu, m_, 0.1, "wdu");
+  opt_.u_target = sized_or_default(opt_.u_target, m_, 0.0, "u_target");
+  opt_.u_min = sized_or_default(opt_.u_min, m_, -kInf, "u_min");
+  opt_.u_max = sized_or_default(opt_.u_max, m_, kInf, "u_max");
+  opt_.du_min = sized_or_default(opt_.du_min, m_, -kInf, "du_min");
+  opt_.du_max = sized_or_default(opt_.du_max, m_, kInf, "du_max");
+  opt_.y_min = sized_or_default(opt_.y_min, ny_, -kInf, "y_min");
+  opt_.y_max = sized_or_default(opt_.y_max, ny_, kInf, "y_max");
+  require_weights(opt_.wy, "wy");
+  require_weights(opt_.wu, "wu");
+  require_weights(opt_.wdu, "wdu");
+  if (!opt_.u_target.allFinite()) throw std::invalid_argument("u_target must be finite");
+  require_bounds(opt_.u_min, opt_.u_max, "u_min", "u_max");
+  require_bounds(opt_.y_min, opt_.y_max, "y_min", "y_max");
+  for (Eigen::Index c = 0; c < m_; ++c) {
+    // Moves after Nu are zero, so 0 must be an admissible move (and a hard constraint feasible).
+    if (!(opt_.du_min(c) < 0.0) || std::isnan(opt_.du_min(c))) {
+      throw std::invalid_argument("du_min must be < 0 (moves after Nu are zero), got " + fmt(opt_.du_min(c)) +
+                                  " on channel " + std::to_string(c));
+    }
+    if (!(opt_.du_max(c) > 0.0) || std::isnan(opt_.du_max(c))) {
+      throw std::invalid_argument("du_max must be > 0 (moves after Nu are zero), got " + fmt(opt_.du_max(c)) +
+                                  " on channel " + std::to_string(c));
+    }
+  }
+  if (!(std::isfinite(opt_.slack_weight) && opt_.slack_weight > 0.0)) {
+    throw std::invalid_argument("slack_weight must be positive and finite, got " + fmt(opt_.slack_weight));
+  }
+  if (!(opt_.time_budget > 0.0)) throw std::invalid_argument("time_budget must be > 0 (inf = none), got " + fmt(opt_.time_budget));
+  if (opt_.max_iterations < 1) {
+    throw std::invalid_argument("max_iterations must be >= 1, got " + std::to_string(opt_.max_iterations));
+  }
+  if (!(std::isfinite(opt_.tolerance) && opt_.tolerance >= 0.0)) {
+    throw std::invalid_argument("tolerance must be finite and >= 0, got " + fmt(opt_.tolerance));
+  }
+
+  // Markov parameters M_0 = D, M_t = C A^{t-1} B, their sums S_t, and F = [C A; ...; C A^Np].
+  const Eigen::MatrixXd& A = model_.A;
+  std::vector<Eigen::MatrixXd> M(static_cast<std::size_t>(Np_ + 1)), S(static_cast<std::size_t>(Np_ + 1));
+  F_.resize(Np_ * ny_, n_);
+  Eigen::MatrixXd CA = model_.C;
+  M[0] = model_.D;
+  for (Eigen::Index t = 1; t <= Np_; ++t) {
+    M[static_cast<std::size_t>(t)] = CA * model_.B;
+    CA = CA * A;
+    F_.middleRows((t - 1) * ny_, ny_) = CA;
+  }
+  S[0] = M[0];
+  for (std::size_t t = 1; t < M.size(); ++t) S[t] = S[t - 1] + M[t];
+  // G: y(k+j) in the blocked model inputs v_0 .. v_{Nu-1} (v_{Nu-1} held from Nu-1 to Np).
+  G_ = Eigen::MatrixXd::Zero(Np_ * ny_, Nu_ * nv_);
+  for (Eigen::Index j = 1; j <= Np_; ++j) {
+    for (Eigen::Index l = 0; l < Nu_; ++l) {
+      if (j < l) continue;
+      const Eigen::MatrixXd& blk = l < Nu_ - 1 ? M[static_cast<std::size_t>(j - l)] : S[static_cast<std::size_t>(j - l)];
+      G_.block((j - 1) * ny_, l * nv_, ny_, nv_) = blk;
+    }
+  }
+  if (split_) {
+    Gp_.resize(Np_ * ny_, nu_);
+    Gm_.resize(Np_ * ny_, nu_);
+    for (Eigen::Index l = 0; l < Nu_; ++l) {
+      Gp_.middleCols(l * m_, m_) = G_.middleCols(l * nv_, m_);
+      Gm_.middleCols(l * m_, m_) = G_.middleCols(l * nv_ + m_, m_);
+    }
+  }
+  const double gmax = G_.cwiseAbs().maxCoeff();
+  auto reaches = [&](const Eigen::MatrixXd& Gu, Eigen::Index c) {
+    double mx = 0.0;
+    for (Eigen::Index l = 0; l < Nu_; ++l) mx = std::max(mx, Gu.col(l * m_ + c).cwiseAbs().maxCoeff());
+    return gmax > 0.0 && mx > 1e-12 * gmax;
+  };
+  for (Eigen::Index c = 0; c < m_; ++c) {
+    const bool ok = split_ ? reaches(Gp_, c) && reaches(Gm_, c) : reaches(G_, c);
+    if (!ok) {
+      throw std::invalid_argument("Np: input " + std::to_string(c) + (split_ ? " (one of its signs)" : "") +
+                                  " does not affect the outputs within the prediction horizon Np = " +
+                                  std::to_string(Np_) + " (a delay longer than the horizon?)");
+    }
+  }
+
+  wyb_ = opt_.wy.replicate(Np_, 1);
+  wub_ = opt_.wu.replicate(Nu_, 1);
+  wub_.tail(m_) *= static_cast<double>(Np_ - Nu_ + 1);
+  wdub_ = opt_.wdu.replicate(Nu_, 1);
+  utb_ = opt_.u_target.replicate(Nu_, 1);
+  // The input and move terms of the Hessian: diag(wu x multiplicity) + Dd' diag(wdu) Dd.
+  Eigen::MatrixXd Hu = wub_.asDiagonal();
+  for (Eigen::Index l = 0; l < Nu_; ++l) {
+    for (Eigen::Index c = 0; c < m_; ++c) {
+      const Eigen::Index i = l * m_ + c;
+      Hu(i, i) += opt_.wdu(c);
+      if (l + 1 < Nu_) {
+        Hu(i, i) += opt_.wdu(c);
+        Hu(i, i + m_) -= opt_.wdu(c);
+        Hu(i + m_, i) -= opt_.wdu(c);
+      }
+    }
+  }
+  Eigen::VectorXd hdiag;
+  if (!split_) {
+    GtW_ = G_.transpose() * wyb_.asDiagonal();
+    H_ = GtW_ * G_ + Hu;
+    require_positive_definite(H_, "");
+    llt_.compute(H_);
+    hdiag = H_.diagonal();
+  } else {
+    const Eigen::MatrixXd Hp = Gp_.transpose() * wyb_.asDiagonal() * Gp_ + Hu;
+    const Eigen::MatrixXd Hm = Gm_.transpose() * wyb_.asDiagonal() * Gm_ + Hu;
+    require_positive_definite(Hp, " (all inputs positive)");
+    require_positive_definite(Hm, " (all inputs negative)");
+    hdiag = 0.5 * (Hp.diagonal() + Hm.diagonal());
+  }
+
+  for (Eigen::Index c = 0; c < m_; ++c) {
+    if (std::isfinite(opt_.du_max(c))) rate_.push_back({c, 1.0, opt_.du_max(c), 0});
+    if (std::isfinite(opt_.du_min(c))) rate_.push_back({c, -1.0, opt_.du_min(c), 0});
+  }
+  ns_ = 0;
+  for (Eigen::Index i = 0; i < ny_; ++i) {
+    const bool up = std::isfinite(opt_.y_max(i)), lo = std::isfinite(opt_.y_min(i));
+    if (up) soft_.push_back({i, 1.0, opt_.y_max(i), ns_});
+    if (lo) soft_.push_back({i, -1.0, opt_.y_min(i), ns_});
+    if (up || lo) ++ns_;
+  }
+  nz_ = nu_ + ns_;
+  nrate_ = static_cast<Eigen::Index>(rate_.size()) * Nu_;
+  nout_ = static_cast<Eigen::Index>(soft_.size()) * Np_;
+
+  scale_.resize(nz_);
+  scale_.head(nu_) = hdiag.cwiseSqrt();
+  scale_.tail(ns_).setConstant(std::sqrt(opt_.slack_weight));
+  lb_.resize(nz_);
+  ub_.resize(nz_);
+  lb_.head(nu_) = opt_.u_min.replicate(Nu_, 1);
+  ub_.head(nu_) = opt_.u_max.replicate(Nu_, 1);
+  lb_.tail(ns_).setZero();
+  ub_.tail(ns_).setConstant(kInf);
+  lbs_ = lb_.cwiseProduct(scale_);
+  ubs_ = ub_.cwiseProduct(scale_);
+
+  const bool constrained = nrate_ + nout_ > 0;
+  const nlopt_algorithm algorithm = constrained ? NLOPT_LD_SLSQP
+                                    : opt_.bound_solver == MpcBoundSolver::ccsaq ? NLOPT_LD_CCSAQ
+                                                                                 : NLOPT_LD_LBFGS;
+  solver_ = nlopt_create(algorithm, static_cast<unsigned>(nz_));
+  if (solver_ == nullptr) throw std::runtime_error("Mpc: nlopt_create failed");
+  nlopt_set_lower_bounds(solver_, lbs_.data());
+  nlopt_set_upper_bounds(solver_, ubs_.data());
+  nlopt_set_min_objective(solver_, &Callbacks::objective, this);
+  if (constrained) {
+    tol_ = Eigen::VectorXd::Constant(nrate_ + nout_, 1e-12);
+    nlopt_add_inequality_mconstraint(solver_, static_cast<unsigned>(nrate_ + nout_), &Callbacks::constraints, this,
+                                     tol_.data());
+  }
+  nlopt_set_ftol_rel(solver_, opt_.tolerance);
+  nlopt_set_xtol_rel(solver_, opt_.tolerance);
+  nlopt_set_maxeval(solver_, opt_.max_iterations);
+  if (std::isfinite(opt_.time_budget)) nlopt_set_maxtime(solver_, opt_.time_budget);
+
+  x_ = Eigen::VectorXd::Zero(n_);
+  x_solve_ = x_;
+  d_ = Eigen::VectorXd::Zero(ny_);
+  u_prev_ = Eigen::VectorXd::Zero(m_);
+  u_out_ = Eigen::VectorXd::Zero(m_);
+  R_.resize(Np_ * ny_);
+  base_.resize(Np_ * ny_);
+  yhat_.resize(Np_ * ny_);
+  e_.resize(Np_ * ny_);
+  w_.resize(Np_ * ny_);
+  g_.resize(nu_);
+  vstack_.resize(Nu_ * nv_);
+  gp_.resize(nu_);
+  gm_.resize(nu_);
+  z_.resize(nz_);
+  zstart_ = Eigen::VectorXd::Zero(nz_);
+  zsol_ = Eigen::VectorXd::Zero(nz_);
+  xs_.resize(nz_);
+  gs_.resize(nz_);
+  reset();
+}
+
+Mpc::~Mpc() {
+  if (solver_ != nullptr) nlopt_destroy(solver_);
+}
+
+void Mpc::reset(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eigen::Ref<const Eigen::VectorXd>& u0) {
+  if (x0.size() != 0 && x0.size() != n_) {
+    throw std::invalid_argument("x0 must have n_states = " + std::to_string(n_) + " entries, got " +
+                                std::to_string(x0.size()));
+  }
+  if (u0.size() != 0 && u0.size() != m_) {
+    throw std::invalid_argument("u0 must have " + std::to_string(m_) + " entries, got " + std::to_string(u0.size()));
+  }
+  if (x0.size() && !x0.allFinite()) throw std::invalid_argument("x0 must be finite");
+  if (u0.size()) {
+    for (Eigen::Index c = 0; c < m_; ++c) {
+      if (!(u0(c) >= opt_.u_min(c) && u0(c) <= opt_.u_max(c))) {
+        throw std::invalid_argument("u0 must lie within [u_min, u_max], got " + fmt(u0(c)) + " on channel " +
+                                    std::to_string(c));
+      }
+    }
+  }
+  if (x0.size()) x_ = x0; else x_.setZero();
+  if (u0.size()) {
+    u_prev_ = u0;
+  } else {
+    u_prev_ = Eigen::VectorXd::Zero(m_).cwiseMax(opt_.u_min).cwiseMin(opt_.u_max);
+  }
+  u_out_ = u_prev_;
+  x_solve_ = x_;
+  d_.setZero();
+  base_ = F_ * x_;
+  R_ = base_;
+  have_plan_ = false;
+  zsol_.head(nu_) = u_prev_.replicate(Nu_, 1);
+  zsol_.tail(ns_).setZero();
+  status_ = MpcStatus{};
+}
+
+void Mpc::input_map(const double* u, Eigen::VectorXd& v) const {
+  if (!split_) {
+    v = Eigen::Map<const Eigen::VectorXd>(u, nu_);
+    return;
+  }
+  for (Eigen::Index l = 0; l < Nu_; ++l) {
+    for (Eigen::Index c = 0; c < m_; ++c) {
+      const double x = u[l * m_ + c];
+      v(l * nv_ + c) = x > 0.0 ? x : 0.0;
+      v(l * nv_ + m_ + c) = x < 0.0 ? x : 0.0;
+    }
+  }
+}
+
+void Mpc::residual(const double* u) {
+  input_map(u, vstack_);
+  yhat_ = base_;
+  yhat_.noalias() += G_ * vstack_;
+}
+
+double Mpc::cost_and_gradient(const double* z, double* grad) {
+  const Eigen::Map<const Eigen::VectorXd> U(z, nu_);
+  double J;
+  if (!split_) {
+    // J = U' H U + 2 g' U + c0 with g and c0 formed by step() (base_ and R_ fixed over the solve).
+    gp_.noalias() = H_ * U;
+    J = U.dot(gp_) + 2.0 * g_.dot(U) + c0_;
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad, nu_) = 2.0 * (gp_ + g_);
+  } else {
+    residual(z);
+    e_ = yhat_ - R_;
+    w_ = wyb_.cwiseProduct(e_);
+    J = e_.dot(w_);
+    if (grad) {
+      gp_.noalias() = Gp_.transpose() * w_;
+      gm_.noalias() = Gm_.transpose() * w_;
+    }
+    for (Eigen::Index i = 0; i < nu_; ++i) {
+      const double du = z[i] - (i < m_ ? u_prev_(i) : z[i - m_]);
+      const double eu = z[i] - utb_(i);
+      J += wub_(i) * eu * eu + wdub_(i) * du * du;
+      if (grad) grad[i] = 2.0 * ((z[i] >= 0.0 ? gp_(i) : gm_(i)) + wub_(i) * eu + wdub_(i) * du);
+    }
+    if (grad) {
+      for (Eigen::Index i = 0; i + m_ < nu_; ++i) grad[i] -= 2.0 * wdub_(i + m_) * (z[i + m_] - z[i]);
+    }
+  }
+  for (Eigen::Index q = 0; q < ns_; ++q) {
+    const double eps = z[nu_ + q];
+    J += opt_.slack_weight * (eps + eps * eps);
+    if (grad) grad[nu_ + q] = opt_.slack_weight * (1.0 + 2.0 * eps);
+  }
+  return J;
+}
+
+void Mpc::constraints(double* result, const double* z, double* grad) {
+  const Eigen::Index n = nz_;
+  if (grad) std::fill(grad, grad + (nrate_ + nout_) * n, 0.0);
+  Eigen::Index row = 0;
+  for (Eigen::Index l = 0; l < Nu_; ++l) {
+    for (const Bound& b : rate_) {
+      const Eigen::Index i = l * m_ + b.channel;
+      const double prev = l == 0 ? u_prev_(b.channel) : z[i - m_];
+      result[row] = b.sign * (z[i] - prev - b.value);
+      if (grad) {
+        grad[row * n + i] = b.sign;
+        if (l > 0) grad[row * n + i - m_] = -b.sign;
+      }
+      ++row;
+    }
+  }
+  if (nout_ == 0) return;
+  residual(z);
+  for (Eigen::Index j = 0; j < Np_; ++j) {
+    for (const Bound& b : soft_) {
+      const Eigen::Index r = j * ny_ + b.channel;
+      result[row] = b.sign * (yhat_(r) - b.value) - z[nu_ + b.slack];
+      if (grad) {
+        double* gr = grad + row * n;
+        for (Eigen::Index i = 0; i < nu_; ++i) {
+          const double dy = !split_ ? G_(r, i) : (z[i] >= 0.0 ? Gp_(r, i) : Gm_(r, i));
+          gr[i] = b.sign * dy;
+        }
+        gr[nu_ + b.slack] = -1.0;
+      }
+      ++row;
+    }
+  }
+}
+
+void Mpc::project(double* z) {
+  for (Eigen::Index l = 0; l < Nu_; ++l) {
+    for (Eigen::Index c = 0; c < m_; ++c) {
+      const Eigen::Index i = l * m_ + c;
+      const double prev = l == 0 ? u_prev_(c) : z[i - m_];
+      const double lo = std::max(opt_.u_min(c), prev + opt_.du_min(c));
+      const double hi = std::min(opt_.u_max(c), prev + opt_.du_max(c));
+      z[i] = std::isfinite(z[i]) ? std::min(std::max(z[i], lo), hi) : prev;
+    }
+  }
+  if (ns_ == 0) return;
+  residual(z);
+  for (Eigen::Index q = 0; q < ns_; ++q) z[nu_ + q] = 0.0;
+  for (Eigen::Index j = 0; j < Np_; ++j) {
+    for (const Bound& b : soft_) {
+      double& eps = z[nu_ + b.slack];
+      eps = std::max(eps, b.sign * (yhat_(j * ny_ + b.channel) - b.value));
+    }
+  }
+}
+
+double Mpc::hard_violation(const double* z) const {
+  double v = 0.0;
+  for (Eigen::Index l = 0; l < Nu_; ++l) {
+    for (Eigen::Index c = 0; c < m_; ++c) {
+      const Eigen::Index i = l * m_ + c;
+      const double du = z[i] - (l == 0 ? u_prev_(c) : z[i - m_]);
+      v = std::max({v, opt_.u_min(c) - z[i], z[i] - opt_.u_max(c), opt_.du_min(c) - du, du - opt_.du_max(c)});
+    }
+  }
+  return v;
+}
+
+void Mpc::start_plan(bool shifted) {
+  if (shifted && have_plan_) {
+    for (Eigen::Index i = 0; i < nu_; ++i) zstart_(i) = i + m_ < nu_ ? zsol_(i + m_) : zsol_(i);
+  } else {
+    zstart_.head(nu_) = u_prev_.replicate(Nu_, 1);
+  }
+  zstart_.tail(ns_).setZero();
+  project(zstart_.data());
+}
+
+const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_measured,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& reference) {
+  if (y_measured.size() != ny_) {
+    throw std::invalid_argument("y_measured must have " + std::to_string(ny_) + " entries, got " +
+                                std::to_string(y_measured.size()));
+  }
+  if (reference.rows() != ny_ || (reference.cols() != 1 && reference.cols() != Np_)) {
+    throw std::invalid_argument("reference must be ny x 1 or ny x Np = " + std::to_string(ny_) + " x " +
+                                std::to_string(Np_) + ", got " + std::to_string(reference.rows()) + " x " +
+                                std::to_string(reference.cols()));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  MpcStatus st;
+  const char* note = nullptr;
+  if (opt_.disturbance == MpcDisturbance::constant_output) {
+    if (y_measured.allFinite()) {
+      // y_model(k) = C xi(k) + D v(u(k-1)): the input held until the measurement.
+      d_ = y_measured - model_.C * x_;
+      input_map(u_prev_.data(), vstack_);
+      d_.noalias() -= model_.D * vstack_.head(nv_);
+    } else {
+      note = "non-finite measurement: the disturbance estimate is held";
+    }
+  }
+  x_solve_ = x_;
+  base_.noalias() = F_ * x_;
+  for (Eigen::Index j = 0; j < Np_; ++j) {
+    base_.segment(j * ny_, ny_) += d_;
+    R_.segment(j * ny_, ny_) = reference.col(reference.cols() == 1 ? 0 : j);
+  }
+  const bool reference_ok = R_.allFinite() && base_.allFinite();
+  start_plan(true);
+
+  if (!reference_ok) {
+    zsol_ = zstart_;
+    st.status = MpcSolveStatus::fallback;
+    st.message = "non-finite reference or prediction: the shifted plan, projected on the bounds, is applied";
+  } else {
+    if (!split_) {
+      // Linear term and constant of J = U'HU + 2 g'U + c0 (cost_and_gradient reports J itself).
+      e_ = base_ - R_;
+      g_.noalias() = GtW_ * e_;
+      g_ -= wub_.cwiseProduct(utb_);
+      g_.head(m_) -= opt_.wdu.cwiseProduct(u_prev_);
+      c0_ = e_.dot(wyb_.cwiseProduct(e_)) + wub_.dot(utb_.cwiseProduct(utb_)) +
+                     u_prev_.dot(opt_.wdu.cwiseProduct(u_prev_));
+      // The unconstrained optimum (exact): the answer when it satisfies every constraint.
+      auto zu = z_.head(nu_);
+      zu = -g_;
+      llt_.matrixL().solveInPlace(zu);
+      llt_.matrixU().solveInPlace(zu);
+      z_.tail(ns_).setZero();
+      bool feasible = hard_violation(z_.data()) <= 0.0;
+      if (feasible && nout_ > 0) {
+        xs_ = z_;
+        project(xs_.data());
+        feasible = xs_.tail(ns_).maxCoeff() <= 0.0;
+      }
+      if (feasible && z_.allFinite()) {
+        zsol_ = z_;
+        st.status = MpcSolveStatus::converged;
+        st.success = true;
+        st.message = "unconstrained optimum (closed form), all constraints inactive";
+      }
+    }
+    if (st.status == MpcSolveStatus::not_solved) {
+      xs_ = zstart_.cwiseProduct(scale_);
+      evaluations_ = 0;
+      double f = 0.0;
+      const nlopt_result r = nlopt_optimize(solver_, xs_.data(), &f);
+      st.nlopt_result = static_cast<int>(r);
+      st.iterations = evaluations_;
+      zsol_ = xs_.cwiseQuotient(scale_);
+      const bool finite = zsol_.allFinite();
+      if (finite) project(zsol_.data());
+      switch (r) {
+        case NLOPT_SUCCESS:
+        case NLOPT_STOPVAL_REACHED:
+        case NLOPT_FTOL_REACHED:
+        case NLOPT_XTOL_REACHED:
+          st.status = MpcSolveStatus::converged;
+          st.success = true;
+          st.message = "converged (NLopt tolerance reached)";
+          break;
+        case NLOPT_MAXEVAL_REACHED:
+          st.status = MpcSolveStatus::iteration_limit;
+          st.message = "iteration limit reached: the best feasible iterate is applied";
+          break;
+        case NLOPT_MAXTIME_REACHED:
+          st.status = MpcSolveStatus::time_budget;
+          st.message = "time budget reached: the best feasible iterate is applied";
+          break;
+        case NLOPT_ROUNDOFF_LIMITED:
+          st.status = MpcSolveStatus::roundoff_limited;
+          st.success = true;
+          st.message = "NLopt stopped on roundoff (no progress in floating point): its iterate is applied";
+          break;
+        default:
+          st.status = MpcSolveStatus::fallback;
+          st.message = "NLopt failed: the shifted plan, projected on the bounds, is applied";
+          break;
+      }
+      if (!finite) {
+        st.status = MpcSolveStatus::fallback;
+        st.success = false;
+        st.message = "the solver returned a non-finite plan: the shifted plan, projected on the bounds, is applied";
+      }
+      if (st.status == MpcSolveStatus::fallback) {
+        zsol_ = zstart_;
+      } else if (cost_and_gradient(zstart_.data(), nullptr) < cost_and_gradient(zsol_.data(), nullptr)) {
+        zsol_ = zstart_;  // the start was better than the (projected) iterate: it is the best feasible one
+      }
+    }
+  }
+  if (!zsol_.allFinite()) {
+    // Unreachable in exact arithmetic (the start is a clamped finite plan); kept so u is never NaN.
+    zsol_.head(nu_) = u_prev_.replicate(Nu_, 1);
+    zsol_.tail(ns_).setZero();
+    st.status = MpcSolveStatus::fallback;
+    st.success = false;
+  }
+  st.cost = reference_ok ? cost_and_gradient(zsol_.data(), nullptr) : std::numeric_limits<double>::quiet_NaN();
+  st.constraint_violation = hard_violation(zsol_.data());
+  st.output_violation = ns_ ? zsol_.tail(ns_).maxCoeff() : 0.0;
+  if (note != nullptr && st.status != MpcSolveStatus::fallback) st.message = note;
+  have_plan_ = true;
+  u_out_ = zsol_.head(m_);
+  // The model state follows the applied input: xi(k+1) = A xi(k) + B v(u(k)).
+  input_map(zsol_.data(), vstack_);
+  x_.noalias() = model_.A * x_solve_;
+  x_.noalias() += model_.B * vstack_.head(nv_);
+  u_prev_ = u_out_;
+  st.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  status_ = st;
+  return u_out_;
+}
+
+Eigen::MatrixXd Mpc::predicted_outputs() const {
+  Eigen::VectorXd v(Nu_ * nv_);
+  input_map(zsol_.data(), v);
+  Eigen::VectorXd y = F_ * x_solve_ + G_ * v;
+  Eigen::MatrixXd Y = Eigen::Map<const Eigen::MatrixXd>(y.data(), ny_, Np_);
+  Y.colwise() += d_;
+  return Y;
+}
+
+Eigen::MatrixXd Mpc::planned_inputs() const {
+  Eigen::MatrixXd U(m_, Np_);
+  for (Eigen::Index j = 0; j < Np_; ++j) U.col(j) = zsol_.segment(std::min<Eigen::Index>(j, Nu_ - 1) * m_, m_);
+  return U;
+}
+
+}  // namespace fracpp::control

@@ -69,16 +69,28 @@ struct Mpc::Callbacks {
   static double objective(unsigned n, const double* x, double* grad, void* data) {
     auto* self = static_cast<Mpc*>(data);
     ++self->evaluations_;
-    const Eigen::Map<const Eigen::VectorXd> xs(x, n);
-    self->z_ = xs.cwiseQuotient(self->scale_);
+    self->from_solver(x, self->z_);
     const double f = self->cost_and_gradient(self->z_.data(), grad ? self->gs_.data() : nullptr);
-    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = self->gs_.cwiseQuotient(self->scale_);
+    if (grad) {
+      Eigen::Map<Eigen::VectorXd> gx(grad, n);
+      if (self->whiten_) {
+        gx.head(self->nu_).noalias() = self->Tu_.transpose() * self->gs_.head(self->nu_);
+        gx.tail(self->ns_) = self->gs_.tail(self->ns_).cwiseQuotient(self->scale_.tail(self->ns_));
+      } else {
+        gx = self->gs_.cwiseQuotient(self->scale_);
+      }
+    }
     return f;
   }
   static void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
     auto* self = static_cast<Mpc*>(data);
-    const Eigen::Map<const Eigen::VectorXd> xs(x, n);
-    self->z_ = xs.cwiseQuotient(self->scale_);
+    self->from_solver(x, self->z_);
+    if (self->whiten_) {
+      // Linear map: every constraint is linear in z, so its Jacobian in x is fixed (Jx_).
+      self->constraints(result, self->z_.data(), nullptr);
+      if (grad) std::copy(self->Jx_.data(), self->Jx_.data() + self->Jx_.size(), grad);
+      return;
+    }
     self->constraints(result, self->z_.data(), grad);
     if (grad) {
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(grad, m, n);
@@ -86,6 +98,26 @@ struct Mpc::Callbacks {
     }
   }
 };
+
+void Mpc::from_solver(const double* x, Eigen::VectorXd& z) const {
+  const Eigen::Map<const Eigen::VectorXd> xs(x, nz_);
+  if (whiten_) {
+    z.head(nu_).noalias() = Tu_ * xs.head(nu_);
+    z.tail(ns_) = xs.tail(ns_).cwiseQuotient(scale_.tail(ns_));
+  } else {
+    z = xs.cwiseQuotient(scale_);
+  }
+}
+
+void Mpc::to_solver(const Eigen::VectorXd& z, double* x) const {
+  Eigen::Map<Eigen::VectorXd> xs(x, nz_);
+  if (whiten_) {
+    xs.head(nu_).noalias() = Lt_ * z.head(nu_);
+    xs.tail(ns_) = z.tail(ns_).cwiseProduct(scale_.tail(ns_));
+  } else {
+    xs = z.cwiseProduct(scale_);
+  }
+}
 
 Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_(options) {
   model_.validate();
@@ -246,6 +278,24 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
   ubs_ = ub_.cwiseProduct(scale_);
 
   const bool constrained = nrate_ + nout_ > 0;
+  // SLSQP on the linear map works in whitened variables x = L' U (H = L L'): its quasi-Newton
+  // start (the identity) is then the exact Hessian and the first QP subproblem is the problem
+  // itself; the input bounds become linear constraints. Otherwise the variables are scaled by
+  // sqrt(diag H) and the input bounds stay bounds.
+  whiten_ = constrained && !split_;
+  if (whiten_) {
+    const Eigen::MatrixXd L = llt_.matrixL();
+    Lt_ = L.transpose();
+    Tu_ = Lt_.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(nu_, nu_));
+    for (Eigen::Index c = 0; c < m_; ++c) {
+      if (std::isfinite(opt_.u_max(c))) ubound_.push_back({c, 1.0, opt_.u_max(c), 0});
+      if (std::isfinite(opt_.u_min(c))) ubound_.push_back({c, -1.0, opt_.u_min(c), 0});
+    }
+    lbs_.head(nu_).setConstant(-kInf);
+    ubs_.head(nu_).setConstant(kInf);
+  }
+  nbound_ = static_cast<Eigen::Index>(ubound_.size()) * Nu_;
+  nc_ = nrate_ + nout_ + nbound_;
   const nlopt_algorithm algorithm = constrained ? NLOPT_LD_SLSQP
                                     : opt_.bound_solver == MpcBoundSolver::ccsaq ? NLOPT_LD_CCSAQ
                                                                                  : NLOPT_LD_LBFGS;
@@ -255,9 +305,8 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
   nlopt_set_upper_bounds(solver_, ubs_.data());
   nlopt_set_min_objective(solver_, &Callbacks::objective, this);
   if (constrained) {
-    tol_ = Eigen::VectorXd::Constant(nrate_ + nout_, 1e-12);
-    nlopt_add_inequality_mconstraint(solver_, static_cast<unsigned>(nrate_ + nout_), &Callbacks::constraints, this,
-                                     tol_.data());
+    tol_ = Eigen::VectorXd::Constant(nc_, 1e-12);
+    nlopt_add_inequality_mconstraint(solver_, static_cast<unsigned>(nc_), &Callbacks::constraints, this, tol_.data());
   }
   nlopt_set_ftol_rel(solver_, opt_.tolerance);
   nlopt_set_xtol_rel(solver_, opt_.tolerance);
@@ -284,6 +333,15 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
   xs_.resize(nz_);
   gs_.resize(nz_);
   reset();
+  if (whiten_) {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jz(nc_, nz_);
+    Eigen::VectorXd c(nc_);
+    constraints(c.data(), zstart_.data(), Jz.data());
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(nz_, nz_);
+    T.topLeftCorner(nu_, nu_) = Tu_;
+    T.bottomRightCorner(ns_, ns_).diagonal() = scale_.tail(ns_).cwiseInverse();
+    Jx_ = Jz * T;
+  }
 }
 
 Mpc::~Mpc() {
@@ -381,7 +439,7 @@ double Mpc::cost_and_gradient(const double* z, double* grad) {
 
 void Mpc::constraints(double* result, const double* z, double* grad) {
   const Eigen::Index n = nz_;
-  if (grad) std::fill(grad, grad + (nrate_ + nout_) * n, 0.0);
+  if (grad) std::fill(grad, grad + nc_ * n, 0.0);
   Eigen::Index row = 0;
   for (Eigen::Index l = 0; l < Nu_; ++l) {
     for (const Bound& b : rate_) {
@@ -392,6 +450,14 @@ void Mpc::constraints(double* result, const double* z, double* grad) {
         grad[row * n + i] = b.sign;
         if (l > 0) grad[row * n + i - m_] = -b.sign;
       }
+      ++row;
+    }
+  }
+  for (Eigen::Index l = 0; l < Nu_; ++l) {
+    for (const Bound& b : ubound_) {
+      const Eigen::Index i = l * m_ + b.channel;
+      result[row] = b.sign * (z[i] - b.value);
+      if (grad) grad[row * n + i] = b.sign;
       ++row;
     }
   }
@@ -523,13 +589,13 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
       }
     }
     if (st.status == MpcSolveStatus::not_solved) {
-      xs_ = zstart_.cwiseProduct(scale_);
+      to_solver(zstart_, xs_.data());
       evaluations_ = 0;
       double f = 0.0;
       const nlopt_result r = nlopt_optimize(solver_, xs_.data(), &f);
       st.nlopt_result = static_cast<int>(r);
       st.iterations = evaluations_;
-      zsol_ = xs_.cwiseQuotient(scale_);
+      from_solver(xs_.data(), zsol_);
       const bool finite = zsol_.allFinite();
       if (finite) project(zsol_.data());
       switch (r) {

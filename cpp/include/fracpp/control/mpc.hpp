@@ -148,6 +148,8 @@ class Mpc {
   void constraints(double* result, const double* z, double* grad);
   void input_map(const double* u, Eigen::VectorXd& v_stack) const;
   void residual(const double* u);  // fills yhat_ = F xi + d + G v(U) (without the reference)
+  void from_solver(const double* x, Eigen::VectorXd& z) const;
+  void to_solver(const Eigen::VectorXd& z, double* x) const;
   void project(double* z);         // hard constraints by sequential clamping, minimal slacks
   double hard_violation(const double* z) const;
   void start_plan(bool shifted);   // the (shifted) previous plan, projected, into zstart_
@@ -171,6 +173,11 @@ class Mpc {
     Eigen::Index slack;    // output bounds: index of the slack among the soft channels
   };
   std::vector<Bound> rate_, soft_;  // finite rate bounds (per move) and output bounds (per sample)
+  std::vector<Bound> ubound_;       // input bounds as constraints (whitened variables only)
+  Eigen::Index nbound_ = 0, nc_ = 0;
+  bool whiten_ = false;             // SLSQP in x = L' U (linear map with constraints)
+  Eigen::MatrixXd Lt_, Tu_;         // L' and its inverse
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jx_;  // constraint Jacobian in x
   nlopt_opt_s* solver_ = nullptr;
   int evaluations_ = 0;
   double c0_ = 0.0;  // constant of the linear map's cost U'HU + 2 g'U + c0 at the current step

@@ -74,8 +74,7 @@ struct Mpc::Callbacks {
     if (grad) {
       Eigen::Map<Eigen::VectorXd> gx(grad, n);
       if (self->whiten_) {
-        gx.head(self->nu_).noalias() = self->Tu_.transpose() * self->gs_.head(self->nu_);
-        gx.tail(self->ns_) = self->gs_.tail(self->ns_).cwiseQuotient(self->scale_.tail(self->ns_));
+        gx.noalias() = self->Tu_.transpose() * self->gs_;
       } else {
         gx = self->gs_.cwiseQuotient(self->scale_);
       }
@@ -86,9 +85,14 @@ struct Mpc::Callbacks {
     auto* self = static_cast<Mpc*>(data);
     self->from_solver(x, self->z_);
     if (self->whiten_) {
-      // Linear map: every constraint is linear in z, so its Jacobian in x is fixed (Jx_).
-      self->constraints(result, self->z_.data(), nullptr);
-      if (grad) std::copy(self->Jx_.data(), self->Jx_.data() + self->Jx_.size(), grad);
+      // Linear map: every constraint is linear in z, so its Jacobian in x is fixed (Jx_); NLopt
+      // sees the working set only.
+      self->constraints(self->call_.data(), self->z_.data(), nullptr);
+      for (unsigned k = 0; k < m; ++k) {
+        const int i = self->work_[k];
+        result[k] = self->call_(i);
+        if (grad) std::copy(self->Jx_.data() + i * n, self->Jx_.data() + (i + 1) * n, grad + k * n);
+      }
       return;
     }
     self->constraints(result, self->z_.data(), grad);
@@ -102,8 +106,7 @@ struct Mpc::Callbacks {
 void Mpc::from_solver(const double* x, Eigen::VectorXd& z) const {
   const Eigen::Map<const Eigen::VectorXd> xs(x, nz_);
   if (whiten_) {
-    z.head(nu_).noalias() = Tu_ * xs.head(nu_);
-    z.tail(ns_) = xs.tail(ns_).cwiseQuotient(scale_.tail(ns_));
+    z.noalias() = Tu_ * xs;
   } else {
     z = xs.cwiseQuotient(scale_);
   }
@@ -112,8 +115,7 @@ void Mpc::from_solver(const double* x, Eigen::VectorXd& z) const {
 void Mpc::to_solver(const Eigen::VectorXd& z, double* x) const {
   Eigen::Map<Eigen::VectorXd> xs(x, nz_);
   if (whiten_) {
-    xs.head(nu_).noalias() = Lt_ * z.head(nu_);
-    xs.tail(ns_) = z.tail(ns_).cwiseProduct(scale_.tail(ns_));
+    xs.noalias() = Lt_ * z;
   } else {
     xs = z.cwiseProduct(scale_);
   }
@@ -251,33 +253,25 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
   }
 
   for (Eigen::Index c = 0; c < m_; ++c) {
-    if (std::isfinite(opt_.du_max(c))) rate_.push_back({c, 1.0, opt_.du_max(c), 0});
-    if (std::isfinite(opt_.du_min(c))) rate_.push_back({c, -1.0, opt_.du_min(c), 0});
+    if (std::isfinite(opt_.du_max(c))) rate_.push_back({c, 1.0, opt_.du_max(c)});
+    if (std::isfinite(opt_.du_min(c))) rate_.push_back({c, -1.0, opt_.du_min(c)});
   }
-  ns_ = 0;
   for (Eigen::Index i = 0; i < ny_; ++i) {
-    const bool up = std::isfinite(opt_.y_max(i)), lo = std::isfinite(opt_.y_min(i));
-    if (up) soft_.push_back({i, 1.0, opt_.y_max(i), ns_});
-    if (lo) soft_.push_back({i, -1.0, opt_.y_min(i), ns_});
-    if (up || lo) ++ns_;
+    if (std::isfinite(opt_.y_max(i))) soft_.push_back({i, 1.0, opt_.y_max(i)});
+    if (std::isfinite(opt_.y_min(i))) soft_.push_back({i, -1.0, opt_.y_min(i)});
   }
-  nz_ = nu_ + ns_;
+  nz_ = nu_;
   nrate_ = static_cast<Eigen::Index>(rate_.size()) * Nu_;
-  nout_ = static_cast<Eigen::Index>(soft_.size()) * Np_;
 
-  scale_.resize(nz_);
-  scale_.head(nu_) = hdiag.cwiseSqrt();
-  scale_.tail(ns_).setConstant(std::sqrt(opt_.slack_weight));
+  scale_ = hdiag.cwiseSqrt();
   lb_.resize(nz_);
   ub_.resize(nz_);
   lb_.head(nu_) = opt_.u_min.replicate(Nu_, 1);
   ub_.head(nu_) = opt_.u_max.replicate(Nu_, 1);
-  lb_.tail(ns_).setZero();
-  ub_.tail(ns_).setConstant(kInf);
   lbs_ = lb_.cwiseProduct(scale_);
   ubs_ = ub_.cwiseProduct(scale_);
 
-  const bool constrained = nrate_ + nout_ > 0;
+  const bool constrained = nrate_ > 0;
   // SLSQP on the linear map works in whitened variables x = L' U (H = L L'): its quasi-Newton
   // start (the identity) is then the exact Hessian and the first QP subproblem is the problem
   // itself; the input bounds become linear constraints. Otherwise the variables are scaled by
@@ -288,14 +282,14 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
     Lt_ = L.transpose();
     Tu_ = Lt_.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(nu_, nu_));
     for (Eigen::Index c = 0; c < m_; ++c) {
-      if (std::isfinite(opt_.u_max(c))) ubound_.push_back({c, 1.0, opt_.u_max(c), 0});
-      if (std::isfinite(opt_.u_min(c))) ubound_.push_back({c, -1.0, opt_.u_min(c), 0});
+      if (std::isfinite(opt_.u_max(c))) ubound_.push_back({c, 1.0, opt_.u_max(c)});
+      if (std::isfinite(opt_.u_min(c))) ubound_.push_back({c, -1.0, opt_.u_min(c)});
     }
     lbs_.head(nu_).setConstant(-kInf);
     ubs_.head(nu_).setConstant(kInf);
   }
   nbound_ = static_cast<Eigen::Index>(ubound_.size()) * Nu_;
-  nc_ = nrate_ + nout_ + nbound_;
+  nc_ = nrate_ + nbound_;
   const nlopt_algorithm algorithm = constrained ? NLOPT_LD_SLSQP
                                     : opt_.bound_solver == MpcBoundSolver::ccsaq ? NLOPT_LD_CCSAQ
                                                                                  : NLOPT_LD_LBFGS;
@@ -305,7 +299,7 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
   nlopt_set_upper_bounds(solver_, ubs_.data());
   nlopt_set_min_objective(solver_, &Callbacks::objective, this);
   if (constrained) {
-    tol_ = Eigen::VectorXd::Constant(nc_, 1e-12);
+    tol_ = Eigen::VectorXd::Constant(nc_, 1e-10);
     nlopt_add_inequality_mconstraint(solver_, static_cast<unsigned>(nc_), &Callbacks::constraints, this, tol_.data());
   }
   nlopt_set_ftol_rel(solver_, opt_.tolerance);
@@ -330,17 +324,19 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
   z_.resize(nz_);
   zstart_ = Eigen::VectorXd::Zero(nz_);
   zsol_ = Eigen::VectorXd::Zero(nz_);
+  zalt_ = Eigen::VectorXd::Zero(nz_);
   xs_.resize(nz_);
   gs_.resize(nz_);
   reset();
   if (whiten_) {
+    call_.resize(nc_);
+    work_.reserve(static_cast<std::size_t>(nc_) + 1);
+    in_work_.assign(static_cast<std::size_t>(nc_), 0);
+    active_.assign(static_cast<std::size_t>(nc_), 0);
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jz(nc_, nz_);
     Eigen::VectorXd c(nc_);
     constraints(c.data(), zstart_.data(), Jz.data());
-    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(nz_, nz_);
-    T.topLeftCorner(nu_, nu_) = Tu_;
-    T.bottomRightCorner(ns_, ns_).diagonal() = scale_.tail(ns_).cwiseInverse();
-    Jx_ = Jz * T;
+    Jx_ = Jz * Tu_;
   }
 }
 
@@ -378,7 +374,6 @@ void Mpc::reset(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eigen::Ref<co
   R_ = base_;
   have_plan_ = false;
   zsol_.head(nu_) = u_prev_.replicate(Nu_, 1);
-  zsol_.tail(ns_).setZero();
   status_ = MpcStatus{};
 }
 
@@ -429,10 +424,31 @@ double Mpc::cost_and_gradient(const double* z, double* grad) {
       for (Eigen::Index i = 0; i + m_ < nu_; ++i) grad[i] -= 2.0 * wdub_(i + m_) * (z[i + m_] - z[i]);
     }
   }
-  for (Eigen::Index q = 0; q < ns_; ++q) {
-    const double eps = z[nu_ + q];
-    J += opt_.slack_weight * (eps + eps * eps);
-    if (grad) grad[nu_ + q] = opt_.slack_weight * (1.0 + 2.0 * eps);
+  if (!soft_.empty()) {
+    // Soft output bounds: rho sum_j max(0, sign (y - bound))^2 (the per-sample slacks eliminated).
+    if (!split_) residual(z);
+    w_.setZero();
+    for (Eigen::Index j = 0; j < Np_; ++j) {
+      for (const Bound& b : soft_) {
+        const Eigen::Index r = j * ny_ + b.channel;
+        const double v = b.sign * (yhat_(r) - b.value);
+        if (v > 0.0) {
+          J += opt_.slack_weight * v * v;
+          w_(r) += opt_.slack_weight * v * b.sign;
+        }
+      }
+    }
+    if (grad) {
+      Eigen::Map<Eigen::VectorXd> gU(grad, nu_);
+      if (!split_) {
+        gm_.noalias() = G_.transpose() * w_;
+        gU += 2.0 * gm_;
+      } else {
+        gp_.noalias() = Gp_.transpose() * w_;
+        gm_.noalias() = Gm_.transpose() * w_;
+        for (Eigen::Index i = 0; i < nu_; ++i) gU(i) += 2.0 * (z[i] >= 0.0 ? gp_(i) : gm_(i));
+      }
+    }
   }
   return J;
 }
@@ -461,23 +477,6 @@ void Mpc::constraints(double* result, const double* z, double* grad) {
       ++row;
     }
   }
-  if (nout_ == 0) return;
-  residual(z);
-  for (Eigen::Index j = 0; j < Np_; ++j) {
-    for (const Bound& b : soft_) {
-      const Eigen::Index r = j * ny_ + b.channel;
-      result[row] = b.sign * (yhat_(r) - b.value) - z[nu_ + b.slack];
-      if (grad) {
-        double* gr = grad + row * n;
-        for (Eigen::Index i = 0; i < nu_; ++i) {
-          const double dy = !split_ ? G_(r, i) : (z[i] >= 0.0 ? Gp_(r, i) : Gm_(r, i));
-          gr[i] = b.sign * dy;
-        }
-        gr[nu_ + b.slack] = -1.0;
-      }
-      ++row;
-    }
-  }
 }
 
 void Mpc::project(double* z) {
@@ -490,15 +489,16 @@ void Mpc::project(double* z) {
       z[i] = std::isfinite(z[i]) ? std::min(std::max(z[i], lo), hi) : prev;
     }
   }
-  if (ns_ == 0) return;
+}
+
+double Mpc::soft_violation(const double* z) {
+  if (soft_.empty()) return 0.0;
   residual(z);
-  for (Eigen::Index q = 0; q < ns_; ++q) z[nu_ + q] = 0.0;
+  double v = 0.0;
   for (Eigen::Index j = 0; j < Np_; ++j) {
-    for (const Bound& b : soft_) {
-      double& eps = z[nu_ + b.slack];
-      eps = std::max(eps, b.sign * (yhat_(j * ny_ + b.channel) - b.value));
-    }
+    for (const Bound& b : soft_) v = std::max(v, b.sign * (yhat_(j * ny_ + b.channel) - b.value));
   }
+  return v;
 }
 
 double Mpc::hard_violation(const double* z) const {
@@ -519,8 +519,51 @@ void Mpc::start_plan(bool shifted) {
   } else {
     zstart_.head(nu_) = u_prev_.replicate(Nu_, 1);
   }
-  zstart_.tail(ns_).setZero();
   project(zstart_.data());
+}
+
+int Mpc::solve_working_set(std::chrono::steady_clock::time_point t0, double& f) {
+  // SLSQP's cost grows with its constraint count (its QP subproblem is a dense NNLS over all of
+  // them), so it is given a working set: the constraints violated by the unconstrained optimum
+  // (in z_) or active at the previous solution; constraints its solution violates are added and
+  // the solve repeated from there. The problem is convex, so a working-set optimum that satisfies
+  // every constraint is the optimum of the whole problem.
+  constraints(call_.data(), z_.data(), nullptr);
+  for (Eigen::Index i = 0; i < nc_; ++i) in_work_[static_cast<std::size_t>(i)] = call_(i) > 0.0 || active_[static_cast<std::size_t>(i)];
+  nlopt_result r = NLOPT_FAILURE;
+  for (int round = 0; round < 20; ++round) {
+    work_.clear();
+    for (Eigen::Index i = 0; i < nc_; ++i) {
+      if (in_work_[static_cast<std::size_t>(i)]) work_.push_back(static_cast<int>(i));
+    }
+    if (work_.empty()) work_.push_back(0);
+    nlopt_remove_inequality_constraints(solver_);
+    nlopt_add_inequality_mconstraint(solver_, static_cast<unsigned>(work_.size()), &Callbacks::constraints, this,
+                                     tol_.data());
+    if (std::isfinite(opt_.time_budget)) {
+      const double left = opt_.time_budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!(left > 0.0)) return NLOPT_MAXTIME_REACHED;
+      nlopt_set_maxtime(solver_, left);
+    }
+    nlopt_set_maxeval(solver_, std::max(1, opt_.max_iterations - evaluations_));
+    r = nlopt_optimize(solver_, xs_.data(), &f);
+    if (r == NLOPT_MAXTIME_REACHED || r == NLOPT_MAXEVAL_REACHED || (r < 0 && r != NLOPT_ROUNDOFF_LIMITED)) break;
+    from_solver(xs_.data(), z_);
+    constraints(call_.data(), z_.data(), nullptr);
+    bool added = false;
+    for (Eigen::Index i = 0; i < nc_; ++i) {
+      if (call_(i) > 1e-10 && !in_work_[static_cast<std::size_t>(i)]) {
+        in_work_[static_cast<std::size_t>(i)] = 1;
+        added = true;
+      }
+    }
+    if (!added) break;
+    if (evaluations_ >= opt_.max_iterations) return NLOPT_MAXEVAL_REACHED;
+  }
+  from_solver(xs_.data(), z_);
+  constraints(call_.data(), z_.data(), nullptr);
+  for (Eigen::Index i = 0; i < nc_; ++i) active_[static_cast<std::size_t>(i)] = call_(i) > -1e-8;
+  return r;
 }
 
 const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_measured,
@@ -574,13 +617,7 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
       zu = -g_;
       llt_.matrixL().solveInPlace(zu);
       llt_.matrixU().solveInPlace(zu);
-      z_.tail(ns_).setZero();
-      bool feasible = hard_violation(z_.data()) <= 0.0;
-      if (feasible && nout_ > 0) {
-        xs_ = z_;
-        project(xs_.data());
-        feasible = xs_.tail(ns_).maxCoeff() <= 0.0;
-      }
+      const bool feasible = hard_violation(z_.data()) <= 0.0 && soft_violation(z_.data()) <= 0.0;
       if (feasible && z_.allFinite()) {
         zsol_ = z_;
         st.status = MpcSolveStatus::converged;
@@ -592,7 +629,12 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
       to_solver(zstart_, xs_.data());
       evaluations_ = 0;
       double f = 0.0;
-      const nlopt_result r = nlopt_optimize(solver_, xs_.data(), &f);
+      nlopt_result r;
+      if (whiten_) {
+        r = static_cast<nlopt_result>(solve_working_set(t0, f));
+      } else {
+        r = nlopt_optimize(solver_, xs_.data(), &f);
+      }
       st.nlopt_result = static_cast<int>(r);
       st.iterations = evaluations_;
       from_solver(xs_.data(), zsol_);
@@ -635,18 +677,33 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
       } else if (cost_and_gradient(zstart_.data(), nullptr) < cost_and_gradient(zsol_.data(), nullptr)) {
         zsol_ = zstart_;  // the start was better than the (projected) iterate: it is the best feasible one
       }
+      if (split_ && st.status != MpcSolveStatus::fallback) {
+        // The piecewise-quadratic cost may have a local minimum per sign orthant: a second start
+        // from u = 0 (projected), the point where every orthant meets; the better plan is kept.
+        zalt_.setZero();
+        project(zalt_.data());
+        to_solver(zalt_, xs_.data());
+        evaluations_ = 0;
+        const nlopt_result r2 = nlopt_optimize(solver_, xs_.data(), &f);
+        st.iterations += evaluations_;
+        from_solver(xs_.data(), zalt_);
+        if (r2 > 0 && zalt_.allFinite()) {
+          project(zalt_.data());
+          if (cost_and_gradient(zalt_.data(), nullptr) < cost_and_gradient(zsol_.data(), nullptr)) zsol_ = zalt_;
+        }
+        if (st.success) st.message = "converged to a local optimum of the piecewise-quadratic cost (split_sign; best of the shifted plan and u = 0 as starts)";
+      }
     }
   }
   if (!zsol_.allFinite()) {
     // Unreachable in exact arithmetic (the start is a clamped finite plan); kept so u is never NaN.
     zsol_.head(nu_) = u_prev_.replicate(Nu_, 1);
-    zsol_.tail(ns_).setZero();
     st.status = MpcSolveStatus::fallback;
     st.success = false;
   }
   st.cost = reference_ok ? cost_and_gradient(zsol_.data(), nullptr) : std::numeric_limits<double>::quiet_NaN();
   st.constraint_violation = hard_violation(zsol_.data());
-  st.output_violation = ns_ ? zsol_.tail(ns_).maxCoeff() : 0.0;
+  st.output_violation = soft_violation(zsol_.data());
   if (note != nullptr && st.status != MpcSolveStatus::fallback) st.message = note;
   have_plan_ = true;
   u_out_ = zsol_.head(m_);

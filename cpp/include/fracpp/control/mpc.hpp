@@ -11,15 +11,19 @@
 /// Cost (eq. 4.36 plus input and move weights, W diagonal per channel):
 ///   J = sum_{j=1..Np} (y(k+j) - r(k+j))' W_y (y(k+j) - r(k+j))
 ///     + sum_{j=0..Np-1} (u(k+j) - u_target)' W_u (u(k+j) - u_target)
-///     + sum_{j=0..Nu-1} du(k+j)' W_du du(k+j)  +  rho * sum_i (eps_i + eps_i^2),
+///     + sum_{j=0..Nu-1} du(k+j)' W_du du(k+j)  +  rho * sum_{j=1..Np} sum_i eps_i(k+j)^2,
 /// du(k) = u(k) - u(k-1) (the last applied input). Constraints (eq. 4.37), per channel:
 ///   u_min <= u(k+j) <= u_max,  du_min <= du(k+j) <= du_max  (hard),
-///   y_min - eps_i <= y_i(k+j) <= y_max + eps_i, eps_i >= 0  (soft, one slack per bounded output).
-/// The slack enters linearly (an exact penalty: for rho above the constraint's multiplier the hard
-/// bound is kept whenever it can be) and quadratically (so the slack is unique); the problem is
-/// therefore never infeasible.
+///   y_min - eps_i(k+j) <= y_i(k+j) <= y_max + eps_i(k+j), eps >= 0  (soft: one slack per bounded
+///   output and sample, eliminated: eps = max(0, y - y_max, y_min - y)).
+/// The quadratic slack penalty keeps the cost convex and continuously differentiable, so the same
+/// smooth solvers apply and the problem is never infeasible; it is not an exact penalty: at the
+/// optimum a bound that binds is exceeded by about multiplier / (2 rho) (raise slack_weight to
+/// tighten it). A linear (exact) slack term was tried first: its large multipliers and the shared
+/// slack of all samples made SLSQP's line search stall on about half the soft-constrained cases.
 
 #include <Eigen/Core>
+#include <chrono>
 #include <Eigen/Cholesky>
 #include <limits>
 #include <vector>
@@ -55,8 +59,8 @@ struct MpcOptions {
   Eigen::VectorXd wdu;       ///< move weights (m, >= 0); default 0.1 (MATLAB's MPC default)
   Eigen::VectorXd u_target;  ///< input target of W_u (m); default zeros
   Eigen::VectorXd u_min, u_max, du_min, du_max, y_min, y_max;
-  /// Weight rho of the output slacks (linear and quadratic, see the file comment), > 0.
-  double slack_weight = 1e5;
+  /// Weight rho of the squared output slacks (see the file comment), > 0.
+  double slack_weight = 1e4;
   MpcDisturbance disturbance = MpcDisturbance::constant_output;
   MpcBoundSolver bound_solver = MpcBoundSolver::lbfgs;
   /// Wall-clock budget of one step's solve in seconds (NLopt maxtime); inf = none.
@@ -82,7 +86,7 @@ struct MpcStatus {
   int iterations = 0;               ///< objective evaluations of NLopt (0 for the closed-form path)
   double cost = 0.0;                ///< J of the applied plan (the file comment's cost)
   double constraint_violation = 0;  ///< largest violation of the hard constraints (input, rate)
-  double output_violation = 0;      ///< largest slack eps_i (soft output bounds exceeded by)
+  double output_violation = 0;      ///< largest slack: the soft output bounds exceeded by
   double solve_time = 0.0;          ///< seconds spent in the step's solve
   int nlopt_result = 0;             ///< NLopt's return code (0 when NLopt was not called)
   const char* message = "no step yet";
@@ -94,14 +98,18 @@ struct MpcStatus {
 /// inputs), and for the linear input map the fixed Hessian H = G' W_y G + W_u + W_du (Cholesky
 /// factored); a step only forms the linear term. A step first tries the unconstrained optimum
 /// (one Cholesky solve, exact); when it violates a constraint, NLopt solves the condensed problem
-/// from the shifted previous plan (LD_SLSQP with rate or output bounds, else the bound solver) in
-/// variables scaled by sqrt(diag H). The split_sign map makes the cost piecewise quadratic; it is
-/// solved as such (the gradient follows the sign of each input, one-sided at u = 0).
+/// from the shifted previous plan: LD_SLSQP when rate bounds apply, in whitened variables
+/// x = L' U (H = L L', so its quasi-Newton start is the exact Hessian) on a working set of the
+/// constraints (SLSQP's cost grows with their number; violated ones are added until none is);
+/// otherwise the bound solver in variables scaled by sqrt(diag H). The split_sign map makes the cost piecewise quadratic; it is
+/// solved as such (the gradient follows the sign of each input, one-sided at u = 0), from two
+/// starts (the shifted plan and u = 0); the result is a local optimum, not certified global.
 ///
 /// Allocation: step() allocates nothing itself (checked by counting operator new in the test);
-/// nlopt_optimize, when it is called, allocates its work arrays with malloc inside the call
-/// (SLSQP's and Luksan's LBFGS's workspaces, CCSA's), which no option avoids. Steps whose
-/// unconstrained optimum is feasible do not call NLopt and are allocation-free.
+/// NLopt's C code allocates with malloc when it is called: nlopt_optimize's work arrays (SLSQP's,
+/// Luksan's LBFGS's, CCSA's workspaces) and, with rate bounds, the working set's constraint
+/// record (nlopt_add_inequality_mconstraint); no option avoids it. Steps whose unconstrained
+/// optimum is feasible do not call NLopt and allocate nothing at all.
 class Mpc {
  public:
   /// Throws std::invalid_argument naming the parameter: model (MpcModel::validate), Np, Nu,
@@ -139,7 +147,7 @@ class Mpc {
   const MpcOptions& options() const { return opt_; }
   Eigen::Index n_inputs() const { return m_; }
   Eigen::Index n_outputs() const { return ny_; }
-  /// The decision variables of the solver: m Nu inputs, then one slack per bounded output.
+  /// The decision variables of the solver: the m Nu free inputs.
   Eigen::Index n_variables() const { return nz_; }
 
  private:
@@ -150,13 +158,15 @@ class Mpc {
   void residual(const double* u);  // fills yhat_ = F xi + d + G v(U) (without the reference)
   void from_solver(const double* x, Eigen::VectorXd& z) const;
   void to_solver(const Eigen::VectorXd& z, double* x) const;
-  void project(double* z);         // hard constraints by sequential clamping, minimal slacks
+  int solve_working_set(std::chrono::steady_clock::time_point t0, double& f);
+  double soft_violation(const double* z);  // largest excess over the output bounds
+  void project(double* z);         // hard constraints by sequential clamping
   double hard_violation(const double* z) const;
   void start_plan(bool shifted);   // the (shifted) previous plan, projected, into zstart_
 
   MpcModel model_;
   MpcOptions opt_;
-  Eigen::Index n_, m_, ny_, nv_, Np_, Nu_, nu_, ns_, nz_, nrate_, nout_;
+  Eigen::Index n_, m_, ny_, nv_, Np_, Nu_, nu_, nz_, nrate_;
   bool split_;
   // Condensed prediction: Y = F xi + 1 d + G V, V the blocked model inputs (Nu nv).
   Eigen::MatrixXd F_, G_, Gp_, Gm_;  // Gp_/Gm_: the columns of the positive/negative part (split)
@@ -170,7 +180,6 @@ class Mpc {
     Eigen::Index channel;  // input (rate) or output channel
     double sign;           // +1: upper bound, -1: lower bound
     double value;
-    Eigen::Index slack;    // output bounds: index of the slack among the soft channels
   };
   std::vector<Bound> rate_, soft_;  // finite rate bounds (per move) and output bounds (per sample)
   std::vector<Bound> ubound_;       // input bounds as constraints (whitened variables only)
@@ -178,13 +187,16 @@ class Mpc {
   bool whiten_ = false;             // SLSQP in x = L' U (linear map with constraints)
   Eigen::MatrixXd Lt_, Tu_;         // L' and its inverse
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jx_;  // constraint Jacobian in x
+  Eigen::VectorXd call_;            // all constraint values (working-set solve)
+  std::vector<int> work_;           // the working set given to SLSQP (capacity reserved)
+  std::vector<char> in_work_, active_;
   nlopt_opt_s* solver_ = nullptr;
   int evaluations_ = 0;
   double c0_ = 0.0;  // constant of the linear map's cost U'HU + 2 g'U + c0 at the current step
   // Run-time state and scratch (sized at construction).
   Eigen::VectorXd x_, d_, u_prev_, u_out_, x_solve_;
   Eigen::VectorXd R_, base_, yhat_, e_, w_, g_, vstack_, gp_, gm_;
-  Eigen::VectorXd z_, zstart_, zsol_, xs_, gs_;
+  Eigen::VectorXd z_, zstart_, zsol_, zalt_, xs_, gs_;
   Eigen::VectorXd tol_;
   bool have_plan_ = false;
   MpcStatus status_;

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AntiWindup', 'BlockRealization', 'COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'CostResponse', 'DecentralizedDesign', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DiscreteTf', 'ElementFilter', 'FeedbackLoop', 'FirFilter', 'FirstSheetRoots', 'FoPid', 'FoPidBlock', 'FoPidBlockOptions', 'FoPidBlockStatus', 'FoPidForm', 'FoRoots', 'FodeResult', 'Fopdt', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'FrequencySpecs', 'IntegerFopdt', 'InvariantPhaseMarginDesign', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'LoopCost', 'LoopResponse', 'LoopSignal', 'LoopSimulation', 'LoopStability', 'LoopTransfer', 'MimoFeedbackLoop', 'MimoLoopResponse', 'MultitermResult', 'NonlinearGains', 'OptimalTuning', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeakGain', 'PeltierClient', 'PeltierCrcError', 'PeltierDiagnostics', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizationReport', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'RuleTuning', 'SosFilter', 'SpecCheck', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'StepMetrics', 'TfMatrix', 'TimeResponse', 'TuningResult', 'Zpk', 'aic', 'amigo', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'cost_time_grid', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'encode_frame', 'evaluate_loop_cost', 'evaluate_specs', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fmigo', 'fopdt', 'fopdt_from_fotf', 'fopdt_from_points', 'fopdt_response', 'fopid', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'integer_fopdt', 'invariant_phase_margin_design', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'nlopt_version', 'optimize_fopid', 'order_indices', 'oustaloup', 'parameter_names', 'pd_power', 'physical_violation', 'pi_power', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simc', 'simplified_decoupler', 'simulate_loop', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_metrics', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tune_decentralized', 'tune_fopi', 'tune_fopi_from_relay', 'tune_fopid', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
+__all__: list[str] = ['AntiWindup', 'BlockRealization', 'COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'CostResponse', 'DecentralizedDesign', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DiscreteTf', 'ElementFilter', 'FeedbackLoop', 'FirFilter', 'FirstSheetRoots', 'FoPid', 'FoPidBlock', 'FoPidBlockOptions', 'FoPidBlockStatus', 'FoPidForm', 'FoRoots', 'FodeResult', 'Fopdt', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'FrequencySpecs', 'IntegerFopdt', 'InvariantPhaseMarginDesign', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'LoopCost', 'LoopResponse', 'LoopSignal', 'LoopSimulation', 'LoopStability', 'LoopTransfer', 'MimoFeedbackLoop', 'MimoLoopResponse', 'Mpc', 'MpcSolveStatus', 'MpcStatus', 'MultitermResult', 'NonlinearGains', 'OptimalTuning', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeakGain', 'PeltierClient', 'PeltierCrcError', 'PeltierDiagnostics', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizationReport', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'RuleTuning', 'SosFilter', 'SpecCheck', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'StepMetrics', 'TfMatrix', 'TimeResponse', 'TuningResult', 'Zpk', 'aic', 'amigo', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'cost_time_grid', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'encode_frame', 'evaluate_loop_cost', 'evaluate_specs', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fmigo', 'fopdt', 'fopdt_from_fotf', 'fopdt_from_points', 'fopdt_response', 'fopid', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'integer_fopdt', 'invariant_phase_margin_design', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'nlopt_version', 'optimize_fopid', 'order_indices', 'oustaloup', 'parameter_names', 'pd_power', 'physical_violation', 'pi_power', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simc', 'simplified_decoupler', 'simulate_loop', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_metrics', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tune_decentralized', 'tune_fopi', 'tune_fopi_from_relay', 'tune_fopid', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
 class PeltierError(RuntimeError):
     """
     Base of the Peltier host errors (link, protocol, device).
@@ -2661,6 +2661,135 @@ class DecentralizedDesign:
         ...
     @property
     def success(self) -> bool:
+        ...
+class MpcSolveStatus:
+    """
+    Outcome of an Mpc step's solve.
+    
+    Members:
+    
+      converged
+    
+      iteration_limit
+    
+      time_budget
+    
+      roundoff_limited
+    
+      fallback
+    
+      not_solved
+    """
+    __members__: typing.ClassVar[dict[str, MpcSolveStatus]]
+    converged: typing.ClassVar[MpcSolveStatus]
+    fallback: typing.ClassVar[MpcSolveStatus]
+    iteration_limit: typing.ClassVar[MpcSolveStatus]
+    not_solved: typing.ClassVar[MpcSolveStatus]
+    roundoff_limited: typing.ClassVar[MpcSolveStatus]
+    time_budget: typing.ClassVar[MpcSolveStatus]
+    @typing.overload
+    def __eq__(self, other: MpcSolveStatus) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: MpcSolveStatus) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class MpcStatus:
+    """
+    Status of the last Mpc step.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def constraint_violation(self) -> float:
+        ...
+    @property
+    def cost(self) -> float:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def nlopt_result(self) -> int:
+        ...
+    @property
+    def output_violation(self) -> float:
+        ...
+    @property
+    def solve_time(self) -> float:
+        ...
+    @property
+    def status(self) -> MpcSolveStatus:
+        ...
+    @property
+    def success(self) -> bool:
+        ...
+class Mpc:
+    """
+    Model predictive controller (private; use fracpp.control.Mpc).
+    """
+    def __init__(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], D: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], Ts: typing.SupportsFloat | typing.SupportsIndex, input_map: str = 'linear', Np: typing.SupportsInt | typing.SupportsIndex = 10, Nu: typing.SupportsInt | typing.SupportsIndex = 2, wy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., wu: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., wdu: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u_target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., du_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., du_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., y_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., y_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., slack_weight: typing.SupportsFloat | typing.SupportsIndex = 10000.0, disturbance: str = 'constant_output', bound_solver: str = 'lbfgs', time_budget: typing.SupportsFloat | typing.SupportsIndex = ..., max_iterations: typing.SupportsInt | typing.SupportsIndex = 2000, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-12) -> None:
+        ...
+    def planned_inputs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def predicted_outputs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def reset(self, x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ...) -> None:
+        ...
+    def run_plant(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], D: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], input_map: str, x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], reference: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], disturbance: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+        ...
+    def step(self, y_measured: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], reference: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def disturbance(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def last_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def n_inputs(self) -> int:
+        ...
+    @property
+    def n_outputs(self) -> int:
+        ...
+    @property
+    def n_variables(self) -> int:
+        ...
+    @property
+    def state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def status(self) -> MpcStatus:
         ...
 def _fode_grid(t0: typing.SupportsFloat | typing.SupportsIndex, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     ...

@@ -629,11 +629,33 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
       to_solver(zstart_, xs_.data());
       evaluations_ = 0;
       double f = 0.0;
-      nlopt_result r;
-      if (whiten_) {
-        r = static_cast<nlopt_result>(solve_working_set(t0, f));
-      } else {
-        r = nlopt_optimize(solver_, xs_.data(), &f);
+      nlopt_result r = NLOPT_FAILURE;
+      // The soft-bound penalty adds 2 rho G_r' G_r to the Hessian where a bound is exceeded, which
+      // the quasi-Newton start does not know: with soft bounds the solve restarts from its result
+      // (a fresh quasi-Newton model there) while that still lowers the cost.
+      double f_prev = std::numeric_limits<double>::infinity();
+      for (int pass = 0; pass < (soft_.empty() ? 1 : 8); ++pass) {
+        if (whiten_) {
+          r = static_cast<nlopt_result>(solve_working_set(t0, f));
+        } else {
+          if (std::isfinite(opt_.time_budget)) {
+            const double left = opt_.time_budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (!(left > 0.0)) {
+              r = NLOPT_MAXTIME_REACHED;
+              break;
+            }
+            nlopt_set_maxtime(solver_, left);
+          }
+          if (evaluations_ >= opt_.max_iterations) {
+            r = NLOPT_MAXEVAL_REACHED;
+            break;
+          }
+          nlopt_set_maxeval(solver_, opt_.max_iterations - evaluations_);
+          r = nlopt_optimize(solver_, xs_.data(), &f);
+        }
+        if (!(r > 0 && r < NLOPT_MAXEVAL_REACHED) && r != NLOPT_ROUNDOFF_LIMITED) break;
+        if (!(f < f_prev - opt_.tolerance * std::abs(f_prev)) && pass > 0) break;
+        f_prev = f;
       }
       st.nlopt_result = static_cast<int>(r);
       st.iterations = evaluations_;

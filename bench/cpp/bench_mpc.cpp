@@ -58,7 +58,8 @@ VectorXd reference(int k) {
   return r;
 }
 
-// range(0): 0 = input and rate bounds (SLSQP), 1 = input bounds only (LBFGS), 2 = (CCSAQ).
+// range(0): 0 = input and rate bounds (SLSQP), 1 = input bounds only (LBFGS), 2 = (CCSAQ),
+// 3 = input and rate bounds plus soft output bounds y <= 6 (reported separately).
 void BM_MpcClosedLoopStep(benchmark::State& state) {
   const int mode = static_cast<int>(state.range(0));
   const MpcModel p = bench_model(30);
@@ -67,7 +68,9 @@ void BM_MpcClosedLoopStep(benchmark::State& state) {
   long evals = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    Mpc mpc(p, bench_options(mode == 2 ? 1 : 0, mode == 0));
+    MpcOptions o = bench_options(mode == 2 ? 1 : 0, mode == 0 || mode == 3);
+    if (mode == 3) o.y_max = VectorXd::Constant(2, 6.0);
+    Mpc mpc(p, o);
     VectorXd x = VectorXd::Zero(30), xn(30), y(2);
     state.ResumeTiming();
     for (int k = 0; k < 300; ++k) {
@@ -90,7 +93,7 @@ void BM_MpcClosedLoopStep(benchmark::State& state) {
   state.counters["nlopt_rate"] = static_cast<double>(nlopt) / steps;
   state.counters["mean_evaluations"] = static_cast<double>(evals) / steps;
 }
-BENCHMARK(BM_MpcClosedLoopStep)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MpcClosedLoopStep)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The first step of a fresh controller (cold start from u = 0) towards a far reference.
 void BM_MpcColdStep(benchmark::State& state) {

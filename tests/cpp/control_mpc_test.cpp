@@ -134,9 +134,11 @@ MpcOptions bounded_options(Eigen::Index m) {
 TEST(Mpc, StepAllocatesNothingOutsideNloptAndKeepsTheHardConstraints) {
   std::mt19937 gen(3);
   const MpcModel p = random_model(gen, 30, 2, 2);
-  for (bool rate : {false, true}) {
+  for (int variant = 0; variant < 3; ++variant) {
+    const bool rate = variant > 0;
     MpcOptions o = bounded_options(2);
     if (!rate) o.du_min = o.du_max = VectorXd();
+    if (variant == 2) o.y_max = VectorXd::Constant(2, 2.0);  // soft output bounds
     Mpc mpc(p, o);
     VectorXd x = VectorXd::Zero(30), xn(30), u_last = VectorXd::Zero(2), y(2), r(2);
     int nlopt_calls = 0;
@@ -157,8 +159,8 @@ TEST(Mpc, StepAllocatesNothingOutsideNloptAndKeepsTheHardConstraints) {
       }
       u_last = u;
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << "rate " << rate;
-    EXPECT_GT(nlopt_calls, 100) << "rate " << rate;
+    EXPECT_EQ(g_allocations.load() - before, 0) << "variant " << variant;
+    EXPECT_GT(nlopt_calls, 100) << "variant " << variant;
   }
 }
 

@@ -699,7 +699,11 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
       } else if (cost_and_gradient(zstart_.data(), nullptr) < cost_and_gradient(zsol_.data(), nullptr)) {
         zsol_ = zstart_;  // the start was better than the (projected) iterate: it is the best feasible one
       }
-      if (split_ && st.status != MpcSolveStatus::fallback) {
+      const double left =
+          opt_.time_budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (split_ && st.status != MpcSolveStatus::fallback && left > 0.0 && st.iterations < opt_.max_iterations) {
+        if (std::isfinite(left)) nlopt_set_maxtime(solver_, left);
+        nlopt_set_maxeval(solver_, opt_.max_iterations - st.iterations);
         // The piecewise-quadratic cost may have a local minimum per sign orthant: a second start
         // from u = 0 (projected), the point where every orthant meets; the better plan is kept.
         zalt_.setZero();

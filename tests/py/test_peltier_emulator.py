@@ -236,7 +236,7 @@ def test_in_process_emulator():
             np.testing.assert_allclose(s.object_c, 25.0, atol=1.0)
             c.arm()
             for _ in range(500):
-                if c.set_and_read(40, 0, 2000).applied == (40, 0):
+                if c.set_and_read(40, 0, 10000).applied == (40, 0):
                     break
             assert emu.applied == (40, 0)
             assert emu.armed and emu.fault_bits == 0

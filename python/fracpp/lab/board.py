@@ -246,8 +246,10 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
         a board, the ``--speed`` of an emulator started separately).
     baud, timeout, retries : serial settings of :class:`PeltierClient` (timeout per attempt, s).
     boot_wait : float, optional
-        Seconds to wait for the board's BOOT after opening (the Uno resets on open); default 2.5
-        for a board, 0.2 for the emulator (it does not reset).
+        Longest wait, in seconds, for the first HELLO answer after opening (the handshake returns
+        as soon as it comes; the Uno resets on open and runs its bootloader first); default 2.5
+        for a board, 5 for the emulator (it does not reset, but a loaded host may be slow to
+        schedule it).
     in_process : bool
         Emulator only: run ``PeltierEmulator`` in a thread of this process instead of the
         ``fracpp-peltier-emu`` subprocess (then ``board.true_model()`` is available).
@@ -291,7 +293,7 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
         else:
             emu = EmulatorProcess(speed=speed, **emulator_options)
         path = emu.path
-        wait = 0.2 if boot_wait is None else boot_wait
+        wait = 5.0 if boot_wait is None else boot_wait
     else:
         if emulator_options:
             raise ValueError(f"emulator options {sorted(emulator_options)} need port='emulator'")

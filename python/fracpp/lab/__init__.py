@@ -17,6 +17,10 @@ from .experiments import (ExperimentResult, OutputClippedWarning, ambient_check,
                           prbs_sequence, prbs_test, relay_test, run_open_loop, stair_test,
                           step_test)
 from .plotting import LivePlot  # noqa: F401
+from .mpc_study import (AMBIENT_C, COOLING, HEATING, REFERENCE_C, TS, U_LIMIT,  # noqa: F401
+                        BoardPlatform, DecentralizedPi, IntegerFit, MpcStudy, SimulatedPlatform,
+                        StepMetrics, StudyRun, decentralized_pi, fit_integer_models,
+                        run_mpc_study, run_study_loop, step_metrics)
 from .control import ControlRun, IdentifiedElement, identify_element, loop_model, predict_run, run_controller  # noqa: F401,E501
 
 __all__ = ["connect", "find_ports", "Board", "Channel", "NoPortError", "ClockRateWarning",
@@ -27,4 +31,8 @@ __all__ = ["connect", "find_ports", "Board", "Channel", "NoPortError", "ClockRat
            "prbs_test", "prbs_sequence", "relay_test", "LivePlot",
            "PeltierClient", "PeltierSample", "PeltierEmulator", "PeltierError",
            "PeltierTimeoutError", "PeltierCrcError", "PeltierVersionError", "PeltierStatusError",
-           "PeltierFaultError"]
+           "PeltierFaultError",
+           "run_mpc_study", "MpcStudy", "StudyRun", "run_study_loop", "step_metrics", "StepMetrics",
+           "fit_integer_models", "IntegerFit", "decentralized_pi", "DecentralizedPi",
+           "SimulatedPlatform", "BoardPlatform", "TS", "AMBIENT_C", "REFERENCE_C", "U_LIMIT",
+           "COOLING", "HEATING"]

@@ -1,0 +1,955 @@
+"""Section 5.6 of the dissertation reproduced and extended: FO MPC against an integer-order MPC
+(the dissertation's "Matlab MPC" baseline) and decentralized PI on the Peltier platform.
+
+The scenario (dissertation sec. 5.6): the platform's models eq. 5.13 (cooling, u > 0) and 5.14
+(heating, u < 0), ``Ts = 0.2`` s, references ``[26, 29]`` degC from an ambient of 24 degC (so the
+plate is heated: u < 0), ``u`` in ``[-255, 255]`` PWM counts. Controllers:
+
+- FO MPC (``Np = 40``, ``Nu = 10``, ``W_y = diag(1, 0.5)``) on the switched model of 5.13/5.14;
+- integer-order MPC (``Np = 30``, ``Nu = 20``) on FOPDT models with ``alpha = 1`` fitted to the
+  step responses of eq. 5.14 (:func:`fit_integer_models`), one linear model as MATLAB's MPC has;
+- decentralized PI (figure 5.8's baseline): SIMC on each diagonal heating element
+  (:func:`decentralized_pi`).
+
+All three follow one protocol, ``step(y, r) -> u`` on deviations from the temperatures at rest
+(``reset()`` to start again; ``status`` with ``solve_time`` where the controller reports one), so
+they run through one loop (:func:`run_study_loop`) against either platform:
+
+- :class:`SimulatedPlatform`: the emulator's switched plant (``true_model()`` of the in-process
+  emulator: 5.13, 5.14 and a hot-side element the models do not have, a real model mismatch),
+  stepped by :class:`fracpp.FractionalStepper`, zone temperatures as the outputs;
+- :class:`BoardPlatform`: the board or the emulator through the serial protocol (one
+  ``SET_AND_READ`` per tick, every sample logged by the :class:`~fracpp.lab.Historian`, the data
+  kept when a fault ends the run), sensors 0 and 3 (on the two Peltiers) as the outputs.
+
+The output computed from the reading of tick ``k`` is applied from tick ``k + 1`` (one round trip
+per tick, as :func:`fracpp.lab.run_controller`): the prediction models carry that sample of delay.
+
+:func:`run_mpc_study` runs the comparison and writes the table (CSV and Markdown) and the figures
+(outputs and inputs, as figures 5.37-5.40) to a folder.
+
+>>> import fracpp.lab as lab
+>>> study = lab.run_mpc_study("out/mpc", mode="simulation", duration=120)      # doctest: +SKIP
+>>> print(study.table_markdown())                                          # doctest: +SKIP
+"""
+from __future__ import annotations
+
+import csv
+import math
+import pathlib
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..control import FoPidBlock, simc
+from ..identify import fit_fopdt, model_step_response
+from ..mimo import tf_matrix
+from ..stepper import FractionalStepper, PseudoStateSpace
+from .board import connect
+from .control import loop_model
+from .experiments import _readings_ok
+
+__all__ = ["TS", "AMBIENT_C", "REFERENCE_C", "U_LIMIT", "COOLING", "HEATING", "peltier_models",
+           "step_metrics", "StepMetrics", "IntegerFit", "fit_integer_models", "DecentralizedPi",
+           "decentralized_pi", "CondensedQp", "OsqpMpc", "SimulatedPlatform", "BoardPlatform",
+           "StudyRun", "run_study_loop", "MpcStudy", "run_mpc_study", "study_controllers"]
+
+#: Sampling time of section 5.6 (s).
+TS = 0.2
+#: Ambient temperature of the experiment (degC).
+AMBIENT_C = 24.0
+#: References of the left and right Peltier (degC).
+REFERENCE_C = (26.0, 29.0)
+#: Input limit (PWM counts).
+U_LIMIT = 255.0
+#: Sensors on the two Peltiers (the outputs y1, y2 on the board).
+SENSORS = (0, 3)
+
+#: Eq. 5.13 (cooling, u > 0): ``(K, T, alpha)`` of ``K / (T s^alpha + 1)``, [output][input].
+COOLING = (((-0.018, 6.73, 0.9), (-0.008, 6.91, 0.9)),
+           ((-0.008, 6.86, 0.9), (-0.019, 6.68, 0.9)))
+#: Eq. 5.14 (heating, u < 0).
+HEATING = (((-0.158, 15.7, 0.8), (-0.035, 15.9, 0.8)),
+           ((-0.037, 15.8, 0.8), (-0.16, 16.0, 0.8)))
+
+
+def _element_tf(K, T, alpha, delay=0.0):
+    from ..lti import Fotf
+
+    return Fotf([K], [0.0], [T, 1.0], [alpha, 0.0], delay=delay)
+
+
+def peltier_models(delay=0.0):
+    """Eqs. 5.13 and 5.14 as :class:`~fracpp.TfMatrix` (cooling, heating), each element with
+    ``delay`` seconds of delay (the loop's sample of computation: ``delay=TS``)."""
+    return tuple(tf_matrix([[_element_tf(*e, delay=delay) for e in row] for row in block])
+                 for block in (COOLING, HEATING))
+
+
+# --- metrics ---------------------------------------------------------------------------------
+
+@dataclass
+class StepMetrics:
+    """Step-response figures of one output (:func:`step_metrics`).
+
+    Attributes
+    ----------
+    iae : float
+        ``integral |r - y| dt`` (trapezoidal rule on the samples), degC s.
+    overshoot : float
+        Largest excursion beyond the reference in the direction of the step, in % of the step.
+    settling_time : float
+        Time after which ``|y - r|`` stays within ``band`` of the step (linear interpolation
+        between the samples); NaN if it never does.
+    effort : float
+        ``sum |u| dt`` of the input paired with the output (held input), counts s.
+    peak_input : float
+        ``max |u|``, counts.
+    """
+
+    iae: float
+    overshoot: float
+    settling_time: float
+    effort: float
+    peak_input: float
+
+
+def step_metrics(t, y, reference, y0, u=None, band=0.02):
+    """IAE, overshoot, settling time and control effort of a set-point step response.
+
+    Parameters
+    ----------
+    t : array_like (N,)
+        Uniform times from the step (s).
+    y : array_like (N,)
+        Output.
+    reference, y0 : float
+        The reference and the value before the step.
+    u : array_like (N,), optional
+        Input held from each sample to the next (effort and peak); NaN figures without it.
+    band : float
+        Settling band as a fraction of the step (0.02: 2 %).
+
+    Returns
+    -------
+    StepMetrics
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.ndim != 1 or t.size < 2 or y.shape != t.shape:
+        raise ValueError(f"t and y must be 1-D of one length >= 2, got {t.shape} and {y.shape}")
+    step = float(reference) - float(y0)
+    if step == 0 or not math.isfinite(step):
+        raise ValueError(f"reference - y0 must be finite and non-zero, got {step}")
+    if not 0 < band < 1:
+        raise ValueError(f"band must be in (0, 1), got {band}")
+    e = reference - y
+    iae = float(np.sum(0.5 * (np.abs(e[1:]) + np.abs(e[:-1])) * np.diff(t)))
+    beyond = -e * np.sign(step)
+    overshoot = float(max(0.0, np.max(beyond)) / abs(step) * 100.0)
+    tol = band * abs(step)
+    outside = np.flatnonzero(np.abs(e) > tol)
+    if outside.size == 0:
+        ts = float(t[0])
+    elif outside[-1] == t.size - 1:
+        ts = math.nan
+    else:
+        k = outside[-1]
+        a, b = abs(e[k]), abs(e[k + 1])
+        ts = float(t[k] + (a - tol) / (a - b) * (t[k + 1] - t[k]))
+    if u is None:
+        effort = peak = math.nan
+    else:
+        u = np.asarray(u, dtype=float)
+        if u.shape != t.shape:
+            raise ValueError(f"u must have the shape of t {t.shape}, got {u.shape}")
+        effort = float(np.sum(np.abs(u[:-1]) * np.diff(t)))
+        peak = float(np.max(np.abs(u)))
+    return StepMetrics(iae, overshoot, ts, effort, peak)
+
+
+# --- the integer-order baseline's models -----------------------------------------------------
+
+@dataclass
+class IntegerFit:
+    """FOPDT models with ``alpha = 1`` fitted to the step responses of FO elements
+    (:func:`fit_integer_models`).
+
+    Attributes
+    ----------
+    model : TfMatrix
+        ``K exp(-L s) / (T s + 1)`` per element (no loop delay added).
+    params : list of list of dict
+        ``K``, ``T``, ``L`` per element, [output][input].
+    rms_error : ndarray (2, 2)
+        RMS of the fit's residual on the fitted grid, relative to ``|K|`` of the FO element.
+    horizon, dt : float
+        The fitted grid ``0, dt, ..., horizon``.
+    source : tuple
+        The FO elements ``(K, T, alpha)`` that were fitted.
+    """
+
+    model: object
+    params: list
+    rms_error: np.ndarray
+    horizon: float
+    dt: float
+    source: tuple
+
+
+def fit_integer_models(elements=HEATING, horizon=150.0, dt=TS):
+    """Fit ``K exp(-L s) / (T s + 1)`` to the unit-step response of each element
+    ``K / (T s^alpha + 1)`` of a 2 x 2 model (eq. 5.14 by default).
+
+    The step response of the FO element is its Mittag-Leffler closed form
+    ``K (1 - E_alpha(-t^alpha / T))`` on ``0, dt, ..., horizon``
+    (:func:`fracpp.identify.model_step_response`); the fit is
+    :func:`fracpp.identify.fit_fopdt`'s ISE fit with the order held at 1 (scan grid ``[1]``,
+    no joint polish of the order), i.e. a least-squares fit of ``K, T, L``. The FO response's
+    fast start and slow tail cannot both be matched by a first-order lag: that is the integer
+    baseline's model error.
+
+    Returns
+    -------
+    IntegerFit
+    """
+    horizon = float(horizon)
+    dt = float(dt)
+    if not (dt > 0 and horizon > 10 * dt):
+        raise ValueError(f"dt must be > 0 and horizon > 10 dt, got dt {dt} and horizon {horizon}")
+    t = dt * np.arange(int(round(horizon / dt)) + 1)
+    params, rms, rows = [], np.zeros((2, 2)), []
+    for i in range(2):
+        prow, mrow = [], []
+        for j in range(2):
+            K, T, alpha = elements[i][j]
+            y = model_step_response("fopdt", {"K": K, "T": T, "alpha": alpha, "L": 0.0}, t)
+            fit = fit_fopdt(t, y, alpha_grid=[1.0], polish=False)
+            if not fit.success:
+                raise RuntimeError(f"the FOPDT fit of element [{i}][{j}] failed: {fit.message}")
+            p = {k: float(fit.params[k]) for k in ("K", "T", "L")}
+            prow.append(p)
+            rms[i, j] = float(np.sqrt(np.mean((np.asarray(fit.fitted) - y) ** 2)) / abs(K))
+            mrow.append(_element_tf(p["K"], p["T"], 1.0, p["L"]))
+        params.append(prow)
+        rows.append(mrow)
+    return IntegerFit(tf_matrix(rows), params, rms, horizon, dt, tuple(map(tuple, elements)))
+
+
+# --- controllers -----------------------------------------------------------------------------
+
+class DecentralizedPi:
+    """Two real-time PI blocks, ``u_i`` from ``y_i`` (figure 5.8's baseline), with the
+    ``step(y, r) -> u`` protocol of the study.
+
+    Parameters
+    ----------
+    controllers : sequence of two FoPid
+    dt : float
+    u_min, u_max : float
+        Output limits of each block (back-calculation anti-windup).
+    """
+
+    def __init__(self, controllers, dt=TS, u_min=-U_LIMIT, u_max=U_LIMIT):
+        self.controllers = list(controllers)
+        if len(self.controllers) != 2:
+            raise ValueError(f"controllers must be two FoPid, got {len(self.controllers)}")
+        self.dt = float(dt)
+        self._blocks = [FoPidBlock(c, self.dt, u_min=u_min, u_max=u_max,
+                                   antiwindup="back_calculation") for c in self.controllers]
+        self.status = None
+
+    def step(self, y, r):
+        """One sample: measured outputs and references (2,) in, inputs (2,) out."""
+        y = np.asarray(y, dtype=float).reshape(2)
+        r = np.asarray(r, dtype=float).reshape(2)
+        return np.array([b.update(r[i], y[i]) for i, b in enumerate(self._blocks)])
+
+    def reset(self):
+        for b in self._blocks:
+            b.reset()
+
+
+def decentralized_pi(dt=TS, tau_c=3.0, elements=HEATING):
+    """SIMC PI (Skogestad 2003) on each diagonal element of eq. 5.14 (the heating branch the
+    experiment runs on) with the loop's delay of 1.5 samples (:func:`fracpp.lab.loop_model`),
+    applied to its integer FOPDT (:func:`fracpp.control.integer_fopdt`).
+
+    Parameters
+    ----------
+    dt : float
+        Sampling time (s).
+    tau_c : float
+        SIMC closed-loop time constant (s).
+
+    Returns
+    -------
+    DecentralizedPi
+    """
+    tunings = [simc(loop_model(_element_tf(*elements[i][i]), dt), tau_c=tau_c) for i in range(2)]
+    pi = DecentralizedPi([r.controller for r in tunings], dt)
+    pi.tunings = tunings
+    return pi
+
+
+@dataclass
+class QpStatus:
+    """Status of one :class:`OsqpMpc` step (the fields of ``fracpp.control.Mpc``'s status)."""
+
+    success: bool
+    status: str
+    iterations: int
+    cost: float
+    constraint_violation: float
+    solve_time: float
+    message: str
+
+
+class CondensedQp:
+    """The condensed MPC problem of a linear discrete model, in numpy.
+
+    Model ``x(k+1) = A x(k) + B u(k)``, ``y(k) = C x(k)`` (``D = 0``); moves ``U = [u_0; ...;
+    u_{Nu-1}]``, held after ``Nu`` (``u_j = u_{Nu-1}`` for ``j >= Nu``). Cost (eq. 4.36 with input
+    and move weights)::
+
+        J = sum_{j=1}^{Np} (y_j + d - r)' Wy (y_j + d - r)
+            + sum_{j=0}^{Nu-1} u_j' Wu u_j + (u_j - u_{j-1})' Wdu (u_j - u_{j-1}),
+
+    ``u_{-1}`` the input applied last and ``d`` the output disturbance estimate. ``J = U' P U +
+    2 q' U + c`` with the Hessian ``P`` fixed and ``q`` affine in ``(x, d, r, u_{-1})``.
+    """
+
+    def __init__(self, model, Np, Nu, wy, wu, wdu):
+        A, B, C = (np.asarray(getattr(model, k), dtype=float) for k in ("A", "B", "C"))
+        D = np.asarray(getattr(model, "D", np.zeros((C.shape[0], B.shape[1]))), dtype=float)
+        if getattr(model, "input_map", "linear") != "linear":
+            raise ValueError("CondensedQp needs a model with input_map 'linear'")
+        if np.any(D != 0):
+            raise ValueError("CondensedQp needs D = 0 (the output at a sample before its input)")
+        Np, Nu = int(Np), int(Nu)
+        if not 1 <= Nu <= Np:
+            raise ValueError(f"Nu must be in 1..Np, got Nu {Nu}, Np {Np}")
+        n, m, p = A.shape[0], B.shape[1], C.shape[0]
+        self.A, self.B, self.C, self.Np, self.Nu = A, B, C, Np, Nu
+        self.n, self.m, self.p = n, m, p
+        self.Wy = np.diag(np.broadcast_to(np.asarray(wy, dtype=float), (p,)))
+        self.Wu = np.diag(np.broadcast_to(np.asarray(wu, dtype=float), (m,)))
+        self.Wdu = np.diag(np.broadcast_to(np.asarray(wdu, dtype=float), (m,)))
+        # y_j = C A^j x + sum_{i<j} C A^{j-1-i} B u_i, u_i = U block min(i, Nu-1)
+        Phi = np.zeros((Np * p, n))
+        Gam = np.zeros((Np * p, Nu * m))
+        Ak = np.eye(n)
+        Mk = [C @ np.linalg.matrix_power(A, k) @ B for k in range(Np)]
+        for j in range(1, Np + 1):
+            Ak = A @ Ak
+            Phi[(j - 1) * p:j * p] = C @ Ak
+            for i in range(j):
+                b = min(i, Nu - 1)
+                Gam[(j - 1) * p:j * p, b * m:(b + 1) * m] += Mk[j - 1 - i]
+        self.Phi, self.Gamma = Phi, Gam
+        Wy_all = np.kron(np.eye(Np), self.Wy)
+        S = np.eye(Nu * m) - np.kron(np.eye(Nu, k=-1), np.eye(m))   # moves: S U - E u_prev
+        E = np.zeros((Nu * m, m))
+        E[:m] = np.eye(m)
+        self.S, self.E = S, E
+        Wdu_all = np.kron(np.eye(Nu), self.Wdu)
+        Wu_all = np.kron(np.eye(Nu), self.Wu)
+        self.Wy_all, self.Wdu_all, self.Wu_all = Wy_all, Wdu_all, Wu_all
+        self.P = Gam.T @ Wy_all @ Gam + Wu_all + S.T @ Wdu_all @ S
+        self.P = 0.5 * (self.P + self.P.T)
+
+    def offset(self, x, d, r):
+        """Predicted tracking errors at ``U = 0``: ``Phi x + d - r`` stacked over the horizon."""
+        r = np.broadcast_to(np.asarray(r, dtype=float), (self.Np, self.p)).reshape(-1)
+        return self.Phi @ x + np.tile(d, self.Np) - r
+
+    def linear_term(self, x, d, r, u_prev):
+        """``q`` of ``J = U' P U + 2 q' U + c``."""
+        return (self.Gamma.T @ self.Wy_all @ self.offset(x, d, r)
+                - self.S.T @ self.Wdu_all @ (self.E @ u_prev))
+
+    def cost(self, U, x, d, r, u_prev):
+        """``J`` of the moves ``U`` (Nu m,), evaluated term by term."""
+        e = self.offset(x, d, r) + self.Gamma @ U
+        du = self.S @ U - self.E @ u_prev
+        return float(e @ self.Wy_all @ e + U @ self.Wu_all @ U + du @ self.Wdu_all @ du)
+
+
+class OsqpMpc:
+    """The condensed QP of :class:`CondensedQp` solved by OSQP at every step, with a constant
+    output disturbance estimate (offset-free): the benchmark's OSQP peer of
+    ``fracpp.control.Mpc``, and the study's stand-in controller where the latter is absent.
+
+    The model state is propagated open loop with the applied inputs; ``d = y - C x``.
+
+    Parameters
+    ----------
+    model : object with numpy ``A, B, C, D`` (``D = 0``), ``Ts``, ``input_map = "linear"``
+    Np, Nu : int
+    wy, wu, wdu : float or array_like
+        Diagonal weights.
+    u_min, u_max, du_min, du_max : float or array_like
+        Input and move bounds per channel.
+    eps : float
+        OSQP's absolute and relative tolerance.
+    polishing : bool
+    warm_start : bool
+        Warm start OSQP from its previous solution.
+    """
+
+    def __init__(self, model, Np, Nu, wy=1.0, wu=0.0, wdu=0.0, u_min=-np.inf, u_max=np.inf,
+                 du_min=-np.inf, du_max=np.inf, eps=1e-6, polishing=False, warm_start=True):
+        import osqp
+        from scipy import sparse
+
+        self.qp = qp = CondensedQp(model, Np, Nu, wy, wu, wdu)
+        m, Nu = qp.m, qp.Nu
+        self.Ts = float(getattr(model, "Ts", TS))
+        self.u_min = np.broadcast_to(np.asarray(u_min, dtype=float), (m,)).copy()
+        self.u_max = np.broadcast_to(np.asarray(u_max, dtype=float), (m,)).copy()
+        self.du_min = np.broadcast_to(np.asarray(du_min, dtype=float), (m,)).copy()
+        self.du_max = np.broadcast_to(np.asarray(du_max, dtype=float), (m,)).copy()
+        self._rate = bool(np.any(np.isfinite(self.du_min)) or np.any(np.isfinite(self.du_max)))
+        rows = [np.eye(Nu * m)] + ([qp.S] if self._rate else [])
+        self._Acon = sparse.csc_matrix(np.vstack(rows))
+        self._solver = osqp.OSQP()
+        big = 1e20
+        lo, hi = self._bounds(np.zeros(m))
+        self._solver.setup(P=sparse.csc_matrix(np.triu(2 * qp.P)), q=np.zeros(Nu * m),
+                           A=self._Acon, l=np.maximum(lo, -big), u=np.minimum(hi, big),
+                           eps_abs=eps, eps_rel=eps, polishing=polishing, warm_starting=warm_start,
+                           verbose=False, max_iter=20000)
+        self.reset()
+
+    def _bounds(self, u_prev):
+        Nu = self.qp.Nu
+        lo = [np.tile(self.u_min, Nu)]
+        hi = [np.tile(self.u_max, Nu)]
+        if self._rate:
+            lo.append(np.tile(self.du_min, Nu) + self.qp.E @ u_prev)
+            hi.append(np.tile(self.du_max, Nu) + self.qp.E @ u_prev)
+        return np.concatenate(lo), np.concatenate(hi)
+
+    def reset(self):
+        """Back to rest: model state 0, previous input 0, no disturbance estimate."""
+        self.x = np.zeros(self.qp.n)
+        self.u_prev = np.zeros(self.qp.m)
+        self.d = np.zeros(self.qp.p)
+        self.plan = np.zeros(self.qp.Nu * self.qp.m)
+        self.status = None
+
+    def step(self, y, r):
+        """Measured outputs (p,) and references (p,) (or (Np, p): a preview) in, input (m,) out."""
+        qp = self.qp
+        y = np.asarray(y, dtype=float).reshape(qp.p)
+        self.d = y - qp.C @ self.x
+        q = qp.linear_term(self.x, self.d, r, self.u_prev)
+        lo, hi = self._bounds(self.u_prev)
+        self._solver.update(q=2 * q, l=np.maximum(lo, -1e20), u=np.minimum(hi, 1e20))
+        t0 = time.perf_counter()
+        res = self._solver.solve(raise_error=False)
+        elapsed = time.perf_counter() - t0
+        ok = res.info.status_val in (1, 2) and np.all(np.isfinite(res.x))
+        U = res.x if ok else np.clip(np.roll(self.plan, -qp.m), np.tile(self.u_min, qp.Nu),
+                                     np.tile(self.u_max, qp.Nu))
+        self.plan = U
+        u = np.clip(U[:qp.m], self.u_min, self.u_max)
+        AU = self._Acon @ U
+        viol = float(max(0.0, np.max(lo - AU), np.max(AU - hi)))
+        self.status = QpStatus(bool(ok), str(res.info.status), int(res.info.iter),
+                               qp.cost(U, self.x, self.d, r, self.u_prev), viol, elapsed,
+                               str(res.info.status))
+        self.x = qp.A @ self.x + qp.B @ u
+        self.u_prev = u
+        return u
+
+
+def _delayed_model(A, B, C, steps):
+    """``(A, B, C)`` with ``steps`` samples of input delay (a shift register of the inputs)."""
+    n, m = B.shape
+    N = n + steps * m
+    Ad = np.zeros((N, N))
+    Bd = np.zeros((N, m))
+    Ad[:n, :n] = A
+    if steps == 0:
+        return A, B, C
+    Ad[:n, n + (steps - 1) * m:] = B
+    for s in range(1, steps):
+        Ad[n + s * m:n + (s + 1) * m, n + (s - 1) * m:n + s * m] = np.eye(m)
+    Bd[n:n + m] = np.eye(m)
+    return Ad, Bd, np.hstack([C, np.zeros((C.shape[0], steps * m))])
+
+
+class _LinearModel:
+    """Numpy ``A, B, C, D, Ts, input_map`` of a linear discrete model (the stand-in's)."""
+
+    def __init__(self, A, B, C, Ts, description):
+        self.A, self.B, self.C = A, B, C
+        self.D = np.zeros((C.shape[0], B.shape[1]))
+        self.Ts = Ts
+        self.input_map = "linear"
+        self.description = description
+
+
+def _zoh(Ac, Bc, Ts):
+    from scipy.linalg import expm
+
+    n, m = Bc.shape
+    M = np.zeros((n + m, n + m))
+    M[:n, :n] = Ac
+    M[:n, n:] = Bc
+    E = expm(M * Ts)
+    return E[:n, :n], E[:n, n:]
+
+
+def _element_blocks(realizations):
+    """Block-diagonal ``(A, B, C)`` of a 2 x 2 matrix of SISO continuous realizations."""
+    A_blocks, Bs, Cs = [], [], []
+    for i in range(2):
+        for j in range(2):
+            a, b, c = realizations[i][j]
+            A_blocks.append(a)
+            bb = np.zeros((a.shape[0], 2))
+            bb[:, j] = b.ravel()
+            cc = np.zeros((2, a.shape[0]))
+            cc[i] = c.ravel()
+            Bs.append(bb)
+            Cs.append(cc)
+    from scipy.linalg import block_diag
+
+    return block_diag(*A_blocks), np.vstack(Bs), np.hstack(Cs)
+
+
+def _integer_prediction_model(fit, Ts=TS, loop_delay=1):
+    """Exact ZOH of the FOPDT matrix (delays rounded to whole samples) plus the loop's sample."""
+    real = []
+    lags = np.zeros((2, 2), dtype=int)
+    for i in range(2):
+        row = []
+        for j in range(2):
+            p = fit.params[i][j]
+            row.append((np.array([[-1.0 / p["T"]]]), np.array([[p["K"] / p["T"]]]), np.ones((1, 1))))
+            lags[i, j] = int(round(p["L"] / Ts))
+        real.append(row)
+    A, B, C = _element_blocks(real)
+    Ad, Bd = _zoh(A, B, Ts)
+    # one common delay per input column (the smallest) in the register, the rest in the state
+    steps = loop_delay + int(lags.min())
+    Ad, Bd, Cd = _delayed_model(Ad, Bd, C, steps)
+    return _LinearModel(Ad, Bd, Cd, Ts, f"integer FOPDT ZOH, delay {steps} samples (stand-in)")
+
+
+def _oustaloup_prediction_model(elements=HEATING, Ts=TS, loop_delay=1, omega_b=1e-3,
+                                omega_h=50.0, order=5):
+    """Stand-in FO model: each ``s^alpha`` by Oustaloup (eq. 4.38), the rational elements by exact
+    ZOH, plus the loop's sample of delay."""
+    from ..approx import oustaloup
+
+    real = []
+    for i in range(2):
+        row = []
+        for j in range(2):
+            K, T, alpha = elements[i][j]
+            g = oustaloup(alpha, omega_b, omega_h, order)
+            zp = np.real(np.poly(g.zeros))
+            pp = np.real(np.poly(g.poles))
+            num = K * pp
+            den = np.polyadd(T * g.gain * zp, pp)
+            from scipy.signal import tf2ss
+
+            a, b, c, d = tf2ss(num / den[0], den / den[0])
+            row.append((a, b, c))
+        real.append(row)
+    A, B, C = _element_blocks(real)
+    Ad, Bd = _zoh(A, B, Ts)
+    Ad, Bd, Cd = _delayed_model(Ad, Bd, C, loop_delay)
+    return _LinearModel(Ad, Bd, Cd, Ts, "Oustaloup ZOH of eq. 5.14 (stand-in)")
+
+
+# --- platforms -------------------------------------------------------------------------------
+
+class SimulatedPlatform:
+    """The emulator's switched plant, simulated: ``true_model()`` of an in-process emulator
+    (eq. 5.13 on ``max(u, 0)``, 5.14 on ``min(u, 0)``, the hot side on ``max(u, 0)^2 / 255``)
+    as a 12-state pseudo state space stepped by :class:`fracpp.FractionalStepper` at the plant's
+    step; the outputs are the two zone temperatures (no sensor filter, latency or noise).
+
+    ``exchange(u)`` has ``SET_AND_READ``'s meaning: it advances the plant one period with the
+    input set before, sets ``u`` and returns the outputs now.
+    """
+
+    name = "simulation"
+
+    def __init__(self, ambient_c=AMBIENT_C, period=TS, true_model=None):
+        if true_model is None:
+            from ._peltier import PeltierEmulator
+
+            emu = PeltierEmulator(speed=1.0, ambient_c=float(ambient_c), noise=False)
+            true_model = emu.true_model()
+        self.true_model = true_model
+        self.ambient_c = float(ambient_c)
+        self.period = float(period)
+        dt = float(true_model["dt"])
+        self.substeps = int(round(self.period / dt))
+        if self.substeps < 1 or abs(self.substeps * dt - self.period) > 1e-9 * self.period:
+            raise ValueError(f"period must be a multiple of the plant's step {dt}, got {period}")
+        A = np.zeros((12, 12))
+        B = np.zeros((12, 6))
+        C = np.zeros((2, 12))
+        alpha = np.zeros(12)
+        for blk, key in enumerate(("cooling", "heating", "hot_side")):
+            for i in range(2):
+                for j in range(2):
+                    s = 4 * blk + 2 * i + j
+                    e = true_model[key][i][j]
+                    A[s, s] = -1.0 / e["time_constant"]
+                    B[s, 2 * blk + j] = e["gain"] / e["time_constant"]
+                    C[i, s] = 1.0
+                    alpha[s] = e["alpha"]
+        self.model = PseudoStateSpace(A, B, C, alpha=alpha)
+        self._stepper = FractionalStepper(self.model, dt, tol=1e-8, window=16)
+        self.reset()
+
+    @staticmethod
+    def drive(u):
+        """The plant's inputs for outputs ``u`` (counts): cooling, heating, hot-side drives."""
+        u = np.clip(np.asarray(u, dtype=float), -U_LIMIT, U_LIMIT)
+        cool = np.maximum(u, 0.0)
+        return np.concatenate([cool, np.minimum(u, 0.0), cool * cool / U_LIMIT])
+
+    def reset(self):
+        self._stepper.reset()
+        self._v = np.zeros(6)
+        self._y = self._stepper.step(self._v)
+        self._started = False
+        self.time = 0.0
+
+    def exchange(self, u):
+        """Advance one period (if not the first call), set ``u``, return ``(y (2,), u applied)``."""
+        if self._started:
+            block = np.repeat(self._v.reshape(-1, 1), self.substeps, axis=1)
+            self._y = self._stepper.run(block)[:, -1]
+            self.time += self.period
+        self._started = True
+        u = np.clip(np.round(np.asarray(u, dtype=float)), -U_LIMIT, U_LIMIT)
+        self._v = self.drive(u)
+        return self.ambient_c + self._y, u
+
+    def ticks(self, n):
+        return range(n)
+
+    def close(self):
+        pass
+
+
+class BoardPlatform:
+    """The board or its emulator through the serial protocol: ``exchange(u)`` is one
+    ``SET_AND_READ``; the outputs are the object temperatures of sensors 0 and 3 (a reading
+    flagged not ok is replaced by the previous good one). Every sample goes to ``historian``.
+    """
+
+    name = "emulator"
+
+    def __init__(self, board, period=TS, historian=None, sensors=SENSORS):
+        self.board = board
+        self.period = float(period)
+        self.historian = historian
+        self.sensors = tuple(sensors)
+        self.lease = board.lease_for(self.period)
+        self.samples = []
+        self.bad_readings = 0
+        self._y = np.full(2, np.nan)
+        self.tag = ""
+        board.arm()
+
+    def exchange(self, u):
+        s = self.board.set_and_read(float(u[0]), float(u[1]), self.lease)
+        self.samples.append(s)
+        if self.historian is not None:
+            self.historian.record(s, u_cmd=self.board._u(*u), tag=self.tag)
+        ok = _readings_ok([s])[0]
+        y = np.asarray(s.object_c, dtype=float)
+        for i, k in enumerate(self.sensors):
+            if ok[k]:
+                self._y[i] = y[k]
+            else:
+                self.bad_readings += 1
+        return self._y.copy(), np.asarray(s.applied, dtype=float)
+
+    def ticks(self, n):
+        return self.board.loop(self.period, overrun="skip", ticks=n)
+
+    def close(self):
+        self.board.safe()
+
+
+# --- the loop --------------------------------------------------------------------------------
+
+@dataclass
+class StudyRun:
+    """One closed-loop run of the study (:func:`run_study_loop`).
+
+    Attributes
+    ----------
+    name : str
+        The controller's name.
+    platform : str
+        "simulation" or "emulator".
+    success : bool
+    message : str
+    time : ndarray (N,)
+        Seconds from the controller's first tick (baseline ticks at negative times).
+    reference, outputs : ndarray (N, 2)
+        References and outputs (degC).
+    inputs : ndarray (N, 2)
+        Inputs applied at each tick (counts).
+    solve_time : ndarray (N,)
+        The controller's reported solve time per tick (s; NaN where none).
+    baseline_c : ndarray (2,)
+        Outputs at rest (mean over the baseline).
+    metrics : list of StepMetrics
+        Per output, from the controller's first tick.
+    error : Exception or None
+        What ended the run early (the data so far is kept).
+    """
+
+    name: str
+    platform: str
+    success: bool
+    message: str
+    time: np.ndarray
+    reference: np.ndarray
+    outputs: np.ndarray
+    inputs: np.ndarray
+    solve_time: np.ndarray
+    baseline_c: np.ndarray
+    metrics: list = field(default_factory=list)
+    error: Exception | None = None
+    status_counts: dict = field(default_factory=dict)
+
+    def solve_stats(self):
+        """Median, 95th percentile and max of the reported solve times (s); NaN if none."""
+        st = self.solve_time[np.isfinite(self.solve_time)]
+        if st.size == 0:
+            return math.nan, math.nan, math.nan
+        return float(np.median(st)), float(np.percentile(st, 95)), float(np.max(st))
+
+
+def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=150.0,
+                   baseline=2.0, period=TS):
+    """Run ``controller`` (``step(y, r) -> u``, on deviations from rest) on ``platform``.
+
+    ``baseline`` seconds at rest give the outputs at rest ``y0``; then at every tick the
+    platform's ``exchange`` applies the input computed at the previous tick and returns the
+    outputs, and ``controller.step(y - y0, r - y0)`` computes the next input. A fault or a broken
+    link ends the run with the data so far; the platform is made safe at the end.
+
+    Returns
+    -------
+    StudyRun
+    """
+    period = float(period)
+    n0 = max(1, int(round(baseline / period)))
+    n1 = int(round(duration / period))
+    if n1 < 2:
+        raise ValueError(f"duration must be at least 2 periods, got {duration}")
+    ref = np.asarray(reference, dtype=float).reshape(2)
+    controller.reset()
+    ks, ys, us, rs, st, statuses = [], [], [], [], [], {}
+    u = np.zeros(2)
+    y0 = None
+    error = None
+    try:
+        for k in platform.ticks(n0 + n1):
+            platform.tag = "baseline" if k < n0 else name
+            y, applied = platform.exchange(u)
+            ks.append(k)
+            ys.append(y)
+            us.append(applied)
+            if k < n0:
+                rs.append(np.full(2, np.nan))
+                st.append(math.nan)
+                continue
+            if y0 is None:
+                base = np.array(ys[:-1])
+                y0 = np.nanmean(base, axis=0) if base.size else y
+            rs.append(ref)
+            u = np.asarray(controller.step(y - y0, ref - y0), dtype=float)
+            s = getattr(controller, "status", None)
+            st.append(float(getattr(s, "solve_time", math.nan)) if s is not None else math.nan)
+            if s is not None:
+                key = str(getattr(s, "status", ""))
+                statuses[key] = statuses.get(key, 0) + 1
+    except Exception as exc:  # noqa: BLE001 - a fault mid-run: the data so far is the result
+        error = exc
+    finally:
+        platform.close()
+    ks = np.asarray(ks)
+    t = (ks - n0) * period
+    ys = np.asarray(ys, dtype=float).reshape(-1, 2)
+    us = np.asarray(us, dtype=float).reshape(-1, 2)
+    rs = np.asarray(rs, dtype=float).reshape(-1, 2)
+    y0 = np.full(2, np.nan) if y0 is None else y0
+    run = StudyRun(name, platform.name, error is None, "", t, rs, ys, us, np.asarray(st), y0,
+                   error=error, status_counts=statuses)
+    on = t >= 0
+    if error is None and np.count_nonzero(on) >= 2:
+        # the input applied over [t_k, t_{k+1}) is the one of tick k + 1's record
+        u_held = np.vstack([us[on][1:], us[on][-1:]])
+        run.metrics = [step_metrics(t[on], ys[on, i], ref[i], y0[i], u_held[:, i]) for i in range(2)]
+    run.message = (f"{name} on the {platform.name}: {int(np.count_nonzero(on))} ticks at {period:g} s"
+                   + ("" if error is None else f"; stopped by {type(error).__name__}: {error}"))
+    return run
+
+
+# --- the study -------------------------------------------------------------------------------
+
+def study_controllers(Ts=TS, wy=(1.0, 0.5), wdu=1e-4, fo_horizons=(40, 10), int_horizons=(30, 20)):
+    """The three controllers of section 5.6 (dict name -> controller), with this module's
+    stand-in MPC (:class:`OsqpMpc`, linear models) where ``fracpp.control.Mpc`` is absent."""
+    bounds = dict(u_min=-U_LIMIT, u_max=U_LIMIT)
+    fo_model = _oustaloup_prediction_model(HEATING, Ts)
+    fit = fit_integer_models(HEATING, dt=Ts)
+    int_model = _integer_prediction_model(fit, Ts)
+    ctrls = {
+        "FO MPC": OsqpMpc(fo_model, *fo_horizons, wy=wy, wdu=wdu, **bounds),
+        "integer MPC": OsqpMpc(int_model, *int_horizons, wy=wy, wdu=wdu, **bounds),
+        "decentralized PI": decentralized_pi(Ts),
+    }
+    return ctrls
+
+
+@dataclass
+class MpcStudy:
+    """The comparison's runs and the files written (:func:`run_mpc_study`)."""
+
+    runs: list
+    mode: str
+    files: list
+    folder: object
+
+    def table_rows(self):
+        """One row per controller and output: IAE, overshoot, settling time, effort, peak input,
+        solve time median/p95/max (ms)."""
+        rows = []
+        for run in self.runs:
+            med, p95, mx = run.solve_stats()
+            for i, m in enumerate(run.metrics or [None, None]):
+                vals = ([math.nan] * 5 if m is None else
+                        [m.iae, m.overshoot, m.settling_time, m.effort, m.peak_input])
+                rows.append([run.name, f"y{i + 1}", *vals, med * 1e3, p95 * 1e3, mx * 1e3])
+        return rows
+
+    HEADER = ["controller", "output", "IAE (degC s)", "overshoot (%)", "settling 2% (s)",
+              "effort (counts s)", "peak |u| (counts)", "solve median (ms)", "solve p95 (ms)",
+              "solve max (ms)"]
+
+    def table_markdown(self):
+        lines = ["| " + " | ".join(self.HEADER) + " |", "|" + "---|" * len(self.HEADER)]
+        for row in self.table_rows():
+            cells = row[:2] + [("-" if not math.isfinite(v) else f"{v:.4g}") for v in row[2:]]
+            lines.append("| " + " | ".join(cells) + " |")
+        return "\n".join(lines)
+
+
+def _plot_runs(runs, folder, mode):
+    from .plotting import _plt, save_figure
+
+    plt = _plt()
+    files = []
+    for run in runs:
+        slug = run.name.lower().replace(" ", "_")
+        fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+        for i, ax in enumerate(axes):
+            ax.plot(run.time, run.outputs[:, i], lw=1.2, label=f"y{i + 1}")
+            ax.plot(run.time, run.reference[:, i], "k--", lw=1, label=f"r{i + 1}")
+            ax.set(ylabel="degC")
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8)
+        axes[0].set_title(f"outputs under {run.name} ({mode})")
+        axes[1].set_xlabel("time (s)")
+        files.append(save_figure(fig, pathlib.Path(folder) / f"{mode}_{slug}_outputs.png"))
+        fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+        for i, ax in enumerate(axes):
+            ax.step(run.time, run.inputs[:, i], where="post", lw=1.2, label=f"u{i + 1}")
+            ax.set(ylabel="PWM counts", ylim=(-270, 270))
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8)
+        axes[0].set_title(f"inputs under {run.name} ({mode})")
+        axes[1].set_xlabel("time (s)")
+        files.append(save_figure(fig, pathlib.Path(folder) / f"{mode}_{slug}_inputs.png"))
+    return files
+
+
+def _write_run_csv(run, path):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["time", "r1", "r2", "y1", "y2", "u1", "u2", "solve_time"])
+        for k in range(run.time.size):
+            w.writerow([f"{run.time[k]:.3f}", *(f"{v:.4f}" for v in run.reference[k]),
+                        *(f"{v:.4f}" for v in run.outputs[k]), *(f"{v:.0f}" for v in run.inputs[k]),
+                        f"{run.solve_time[k]:.6g}"])
+    return pathlib.Path(path)
+
+
+def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controllers=None, speed=1.0,
+              lockstep=False, seed=0, noise=True, plots=True):
+    """Run the section-5.6 comparison and write its table and figures to ``out``.
+
+    Parameters
+    ----------
+    out : path
+        Output folder (created): ``<mode>_table.csv``, ``<mode>_table.md``, one CSV per run,
+        ``<mode>_<controller>_outputs.png`` / ``_inputs.png`` (as figures 5.37-5.40) and, in
+        emulator mode, the Historian's record of every sample.
+    mode : {"simulation", "emulator"}
+        The simulated switched plant, or the emulator through the serial protocol on a
+        pseudo-terminal (in this process, ambient 24 degC).
+    duration, baseline : float
+        Seconds of control per controller, and at rest before it.
+    controllers : dict name -> controller, optional
+        Default :func:`study_controllers`.
+    speed, lockstep, seed, noise :
+        Emulator options (:func:`fracpp.lab.connect`): real time is ``speed=1``; ``lockstep``
+        runs as fast as the host can (tests).
+    plots : bool
+
+    Returns
+    -------
+    MpcStudy
+    """
+    if mode not in ("simulation", "emulator"):
+        raise ValueError(f"mode must be 'simulation' or 'emulator', got {mode!r}")
+    folder = pathlib.Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    controllers = study_controllers() if controllers is None else dict(controllers)
+    runs, files = [], []
+    for name, ctrl in controllers.items():
+        if mode == "simulation":
+            platform = SimulatedPlatform()
+            runs.append(run_study_loop(platform, ctrl, name, duration=duration, baseline=baseline))
+        else:
+            with connect("emulator", speed=speed, in_process=True, lockstep=lockstep,
+                         ambient_c=AMBIENT_C, seed=seed, noise=noise) as board:
+                slug = name.lower().replace(" ", "_")
+                with board.historian(folder, f"emulator_{slug}", controller=name,
+                                     reference=list(REFERENCE_C), period=TS) as h:
+                    platform = BoardPlatform(board, historian=h)
+                    runs.append(run_study_loop(platform, ctrl, name, duration=duration,
+                                               baseline=baseline))
+                    files.append(h.path)
+    for run in runs:
+        files.append(_write_run_csv(run, folder / f"{mode}_{run.name.lower().replace(' ', '_')}.csv"))
+    study = MpcStudy(runs, mode, files, folder)
+    with open(folder / f"{mode}_table.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(MpcStudy.HEADER)
+        for row in study.table_rows():
+            w.writerow(row[:2] + [f"{v:.6g}" for v in row[2:]])
+    files.append(folder / f"{mode}_table.csv")
+    (folder / f"{mode}_table.md").write_text(study.table_markdown() + "\n")
+    files.append(folder / f"{mode}_table.md")
+    if plots:
+        files += _plot_runs(runs, folder, mode)
+    return study

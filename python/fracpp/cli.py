@@ -6,6 +6,8 @@
                                                   and a verdict line
     fracpp lab emulator [--speed F] ...           run the Peltier emulator in the foreground
     fracpp lab ambient|step|relay [--port P] ...  experiments, recorded under --out
+    fracpp mpc-study [--mode simulation|emulator]  section 5.6: FO MPC, integer MPC and PI on the
+                                                  Peltier models; table and figures under --out
 
 ``--port emulator`` runs any lab command against a freshly started emulator (``--lockstep``: in
 this process, its clock in lockstep with the host). Times are device seconds, outputs PWM
@@ -369,6 +371,22 @@ def _parser():
     demo.add_argument("--lockstep", action="store_true",
                       help="emulator clock in lockstep with the host (reproducible, no real time)")
 
+    mp = sub.add_parser("mpc-study", formatter_class=_Formatter,
+                        help="section 5.6: FO MPC against integer MPC and decentralized PI on the "
+                             "switched Peltier plant (simulated or the emulator)")
+    mp.add_argument("--out", default="out/mpc", help="folder for the table, records and figures")
+    mp.add_argument("--mode", choices=("simulation", "emulator"), default="simulation",
+                    help="the simulated switched plant, or the emulator through the serial "
+                         "protocol in real time")
+    mp.add_argument("--duration", type=_positive, default=150.0,
+                    help="seconds of control per controller")
+    mp.add_argument("--speed", type=_positive, default=1.0,
+                    help="emulator time factor (device s per wall s; 1: real time)")
+    mp.add_argument("--lockstep", action="store_true",
+                    help="emulator clock in lockstep with the host (no real time)")
+    mp.add_argument("--seed", type=int, default=0, help="emulator seed (integer)")
+    mp.add_argument("--no-noise", action="store_true", help="emulator sensors without noise")
+
     labp = sub.add_parser("lab", formatter_class=_Formatter,
                           help="the Peltier board and its emulator")
     lsub = labp.add_subparsers(dest="lab_command", required=True)
@@ -459,6 +477,18 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):  #
     print(f"fracpp: warning: {_one_line(message)}", file=sys.stderr)
 
 
+def _mpc_study(args):
+    from .lab import run_mpc_study
+
+    study = run_mpc_study(args.out, mode=args.mode, duration=args.duration, speed=args.speed,
+                          lockstep=args.lockstep, seed=args.seed, noise=not args.no_noise)
+    print(study.table_markdown())
+    for run in study.runs:
+        print(run.message)
+    print(f"files under {args.out}: {len(study.files)}")
+    return 0 if all(run.success for run in study.runs) else 1
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code (0 ok, 1 a failed experiment or an
     operational error, printed as one line on stderr, 2 a usage error, 130 Ctrl-C)."""
@@ -481,6 +511,8 @@ def main(argv: list[str] | None = None) -> int:
                 run_demo(args.out, lab=not args.no_lab, speed=args.speed, quick=args.quick,
                          lockstep=args.lockstep)
                 return 0
+            if args.command == "mpc-study":
+                return _mpc_study(args)
             handlers = {"diagnose": _diagnose, "ambient": _ambient, "step": _step,
                         "relay": _relay}
             return handlers[args.lab_command](args)

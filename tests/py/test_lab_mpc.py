@@ -217,3 +217,15 @@ def test_study_writes_table_and_figures(tmp_path, controllers):
     assert "| integer MPC | y1 |" in (tmp_path / "simulation_table.md").read_text()
     with pytest.raises(ValueError, match="mode"):
         lab.run_mpc_study(tmp_path, mode="board")
+
+
+def test_cli_mpc_study(tmp_path, capsys):
+    from fracpp.cli import main
+
+    assert main(["mpc-study", "--out", str(tmp_path), "--duration", "4"]) == 0
+    out = capsys.readouterr().out
+    assert "| FO MPC | y1 |" in out and "| decentralized PI | y2 |" in out
+    assert (tmp_path / "simulation_table.md").exists()
+    with pytest.raises(SystemExit) as stop:
+        main(["mpc-study", "--mode", "board"])
+    assert stop.value.code == 2

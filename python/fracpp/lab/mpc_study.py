@@ -465,20 +465,23 @@ class OsqpMpc:
         return u
 
 
-def _delayed_model(A, B, C, steps):
-    """``(A, B, C)`` with ``steps`` samples of input delay (a shift register of the inputs)."""
+def _delayed_model(A, B, C, steps, D=None):
+    """``(A, B, C)`` with ``steps >= 1`` samples of input delay (a shift register of the inputs);
+    a feedthrough ``D`` of the undelayed model reads the register's oldest input."""
     n, m = B.shape
     N = n + steps * m
     Ad = np.zeros((N, N))
     Bd = np.zeros((N, m))
     Ad[:n, :n] = A
-    if steps == 0:
-        return A, B, C
-    Ad[:n, n + (steps - 1) * m:] = B
+    oldest = slice(n + (steps - 1) * m, N)
+    Ad[:n, oldest] = B
     for s in range(1, steps):
         Ad[n + s * m:n + (s + 1) * m, n + (s - 1) * m:n + s * m] = np.eye(m)
     Bd[n:n + m] = np.eye(m)
-    return Ad, Bd, np.hstack([C, np.zeros((C.shape[0], steps * m))])
+    Cd = np.hstack([C, np.zeros((C.shape[0], steps * m))])
+    if D is not None:
+        Cd[:, oldest] = D
+    return Ad, Bd, Cd
 
 
 class _LinearModel:
@@ -504,21 +507,22 @@ def _zoh(Ac, Bc, Ts):
 
 
 def _element_blocks(realizations):
-    """Block-diagonal ``(A, B, C)`` of a 2 x 2 matrix of SISO continuous realizations."""
-    A_blocks, Bs, Cs = [], [], []
-    for i in range(2):
-        for j in range(2):
-            a, b, c = realizations[i][j]
-            A_blocks.append(a)
-            bb = np.zeros((a.shape[0], 2))
-            bb[:, j] = b.ravel()
-            cc = np.zeros((2, a.shape[0]))
-            cc[i] = c.ravel()
-            Bs.append(bb)
-            Cs.append(cc)
+    """Block-diagonal ``(A, B, C, D)`` of a 2 x 2 matrix of SISO continuous realizations."""
     from scipy.linalg import block_diag
 
-    return block_diag(*A_blocks), np.vstack(Bs), np.hstack(Cs)
+    A_blocks, Bs, Cs, D = [], [], [], np.zeros((2, 2))
+    for i in range(2):
+        for j in range(2):
+            a, b, c, d = realizations[i][j]
+            A_blocks.append(a)
+            bb = np.zeros((a.shape[0], 2))
+            bb[:, j] = np.ravel(b)
+            cc = np.zeros((2, a.shape[0]))
+            cc[i] = np.ravel(c)
+            Bs.append(bb)
+            Cs.append(cc)
+            D[i, j] = float(np.ravel(d)[0])
+    return block_diag(*A_blocks), np.vstack(Bs), np.hstack(Cs), D
 
 
 def _integer_prediction_model(fit, Ts=TS, loop_delay=1):
@@ -529,10 +533,11 @@ def _integer_prediction_model(fit, Ts=TS, loop_delay=1):
         row = []
         for j in range(2):
             p = fit.params[i][j]
-            row.append((np.array([[-1.0 / p["T"]]]), np.array([[p["K"] / p["T"]]]), np.ones((1, 1))))
+            row.append((np.array([[-1.0 / p["T"]]]), np.array([[p["K"] / p["T"]]]), np.ones((1, 1)),
+                        np.zeros((1, 1))))
             lags[i, j] = int(round(p["L"] / Ts))
         real.append(row)
-    A, B, C = _element_blocks(real)
+    A, B, C, _ = _element_blocks(real)
     Ad, Bd = _zoh(A, B, Ts)
     # one common delay per input column (the smallest) in the register, the rest in the state
     steps = loop_delay + int(lags.min())
@@ -551,19 +556,14 @@ def _oustaloup_prediction_model(elements=HEATING, Ts=TS, loop_delay=1, omega_b=1
         row = []
         for j in range(2):
             K, T, alpha = elements[i][j]
-            g = oustaloup(alpha, omega_b, omega_h, order)
-            zp = np.real(np.poly(g.zeros))
-            pp = np.real(np.poly(g.poles))
-            num = K * pp
-            den = np.polyadd(T * g.gain * zp, pp)
-            from scipy.signal import tf2ss
-
-            a, b, c, d = tf2ss(num / den[0], den / den[0])
-            row.append((a, b, c))
+            # K / (1 + T g) with g = (ag, bg, cg, dg) the Oustaloup model of s^alpha
+            ag, bg, cg, dg = oustaloup(alpha, omega_b, omega_h, order).to_ss()
+            h = 1.0 / (1.0 + T * dg.item())
+            row.append((ag - h * T * bg @ cg, h * bg, -K * T * h * cg, np.array([[K * h]])))
         real.append(row)
-    A, B, C = _element_blocks(real)
+    A, B, C, D = _element_blocks(real)
     Ad, Bd = _zoh(A, B, Ts)
-    Ad, Bd, Cd = _delayed_model(Ad, Bd, C, loop_delay)
+    Ad, Bd, Cd = _delayed_model(Ad, Bd, C, max(loop_delay, 1), D)
     return _LinearModel(Ad, Bd, Cd, Ts, "Oustaloup ZOH of eq. 5.14 (stand-in)")
 
 

@@ -127,13 +127,13 @@ def test_osqp_mpc_unconstrained_move_is_the_least_squares_solution():
     n, m, p, Np, Nu = 4, 2, 2, 12, 4
     A = rng.normal(size=(n, n))
     A *= 0.9 / max(abs(np.linalg.eigvals(A)))
-    B, C = rng.normal(size=(n, m)), rng.normal(size=(p, n))
+    B, C, Dm = rng.normal(size=(n, m)), rng.normal(size=(p, n)), 0.3 * rng.normal(size=(p, m))
 
     class Model:
         pass
 
     model = Model()
-    model.A, model.B, model.C, model.D, model.Ts, model.input_map = A, B, C, np.zeros((p, m)), 0.1, "linear"
+    model.A, model.B, model.C, model.D, model.Ts, model.input_map = A, B, C, Dm, 0.1, "linear"
     wy, wu, wdu = np.array([1.0, 0.5]), 0.01, 0.1
     mpc = ms.OsqpMpc(model, Np, Nu, wy=wy, wu=wu, wdu=wdu, eps=1e-10, polishing=True)
     r = np.array([1.0, -2.0])
@@ -141,19 +141,21 @@ def test_osqp_mpc_unconstrained_move_is_the_least_squares_solution():
     u = mpc.step(y, r)
 
     def outputs(moves):
-        """y_1..y_Np from rest for the blocked moves, by simulation."""
+        """y_1..y_Np from rest for the blocked moves, by simulation (y_j = C x_j + D u_j)."""
         x, ys = np.zeros(n), []
         for k in range(Np):
             x = A @ x + B @ moves[min(k, Nu - 1)]
-            ys.append(C @ x)
+            ys.append(C @ x + Dm @ moves[min(k + 1, Nu - 1)])
         return np.concatenate(ys)
 
     basis = np.eye(Nu * m)
     G = np.column_stack([outputs(basis[:, c].reshape(Nu, m)) for c in range(Nu * m)])
     Wy = np.tile(np.sqrt(wy), Np)
     D = np.eye(Nu * m) - np.eye(Nu * m, k=-m)
-    rows = np.vstack([Wy[:, None] * G, math.sqrt(wu) * np.eye(Nu * m), math.sqrt(wdu) * D])
-    rhs = np.concatenate([Wy * np.tile(r - y, Np), np.zeros(Nu * m), np.zeros(Nu * m)])
+    # u_0..u_{Np-1} of the blocked moves, each weighted by wu (control/mpc.hpp's cost)
+    held = np.vstack([basis[min(k, Nu - 1) * m:(min(k, Nu - 1) + 1) * m] for k in range(Np)])
+    rows = np.vstack([Wy[:, None] * G, math.sqrt(wu) * held, math.sqrt(wdu) * D])
+    rhs = np.concatenate([Wy * np.tile(r - y, Np), np.zeros(Np * m), np.zeros(Nu * m)])
     U = np.linalg.lstsq(rows, rhs, rcond=None)[0]
     np.testing.assert_allclose(u, U[:m], rtol=1e-6, atol=1e-8)
     assert mpc.status.success

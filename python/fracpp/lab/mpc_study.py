@@ -290,6 +290,10 @@ def decentralized_pi(dt=TS, tau_c=3.0, elements=HEATING):
     tunings = [simc(loop_model(_element_tf(*elements[i][i]), dt), tau_c=tau_c) for i in range(2)]
     pi = DecentralizedPi([r.controller for r in tunings], dt)
     pi.tunings = tunings
+    pi.description = ("SIMC PI on the diagonal heating elements (eq. 5.14) with 1.5 samples of loop "
+                      f"delay, tau_c {tau_c:g} s: " + "; ".join(
+                          f"u{i + 1}: Kp {t.controller.Kp:.4g}, Ki {t.controller.Ki:.4g}"
+                          for i, t in enumerate(tunings)))
     return pi
 
 
@@ -307,14 +311,15 @@ class QpStatus:
 
 
 class CondensedQp:
-    """The condensed MPC problem of a linear discrete model, in numpy.
+    """The condensed MPC problem of a linear discrete model, in numpy (the conventions of
+    ``fracpp.control.Mpc``, control/mpc.hpp).
 
-    Model ``x(k+1) = A x(k) + B u(k)``, ``y(k) = C x(k)`` (``D = 0``); moves ``U = [u_0; ...;
+    Model ``x(k+1) = A x(k) + B u(k)``, ``y(k) = C x(k) + D u(k)``; moves ``U = [u_0; ...;
     u_{Nu-1}]``, held after ``Nu`` (``u_j = u_{Nu-1}`` for ``j >= Nu``). Cost (eq. 4.36 with input
     and move weights)::
 
-        J = sum_{j=1}^{Np} (y_j + d - r)' Wy (y_j + d - r)
-            + sum_{j=0}^{Nu-1} u_j' Wu u_j + (u_j - u_{j-1})' Wdu (u_j - u_{j-1}),
+        J = sum_{j=1}^{Np} (y_j + d - r)' Wy (y_j + d - r) + sum_{j=0}^{Np-1} u_j' Wu u_j
+            + sum_{j=0}^{Nu-1} (u_j - u_{j-1})' Wdu (u_j - u_{j-1}),
 
     ``u_{-1}`` the input applied last and ``d`` the output disturbance estimate. ``J = U' P U +
     2 q' U + c`` with the Hessian ``P`` fixed and ``q`` affine in ``(x, d, r, u_{-1})``.
@@ -325,28 +330,32 @@ class CondensedQp:
         D = np.asarray(getattr(model, "D", np.zeros((C.shape[0], B.shape[1]))), dtype=float)
         if getattr(model, "input_map", "linear") != "linear":
             raise ValueError("CondensedQp needs a model with input_map 'linear'")
-        if np.any(D != 0):
-            raise ValueError("CondensedQp needs D = 0 (the output at a sample before its input)")
         Np, Nu = int(Np), int(Nu)
         if not 1 <= Nu <= Np:
             raise ValueError(f"Nu must be in 1..Np, got Nu {Nu}, Np {Np}")
         n, m, p = A.shape[0], B.shape[1], C.shape[0]
-        self.A, self.B, self.C, self.Np, self.Nu = A, B, C, Np, Nu
+        self.A, self.B, self.C, self.D, self.Np, self.Nu = A, B, C, D, Np, Nu
         self.n, self.m, self.p = n, m, p
         self.Wy = np.diag(np.broadcast_to(np.asarray(wy, dtype=float), (p,)))
         self.Wu = np.diag(np.broadcast_to(np.asarray(wu, dtype=float), (m,)))
         self.Wdu = np.diag(np.broadcast_to(np.asarray(wdu, dtype=float), (m,)))
-        # y_j = C A^j x + sum_{i<j} C A^{j-1-i} B u_i, u_i = U block min(i, Nu-1)
+        # y_j = C A^j x + sum_{i<j} C A^{j-1-i} B u_i + D u_j, u_i = U block min(i, Nu-1)
         Phi = np.zeros((Np * p, n))
         Gam = np.zeros((Np * p, Nu * m))
+        Mk, Ak = [], np.eye(n)
+        for k in range(Np):
+            Mk.append(C @ Ak @ B)
+            Ak = A @ Ak
         Ak = np.eye(n)
-        Mk = [C @ np.linalg.matrix_power(A, k) @ B for k in range(Np)]
         for j in range(1, Np + 1):
             Ak = A @ Ak
-            Phi[(j - 1) * p:j * p] = C @ Ak
+            rows = slice((j - 1) * p, j * p)
+            Phi[rows] = C @ Ak
             for i in range(j):
                 b = min(i, Nu - 1)
-                Gam[(j - 1) * p:j * p, b * m:(b + 1) * m] += Mk[j - 1 - i]
+                Gam[rows, b * m:(b + 1) * m] += Mk[j - 1 - i]
+            b = min(j, Nu - 1)
+            Gam[rows, b * m:(b + 1) * m] += D
         self.Phi, self.Gamma = Phi, Gam
         Wy_all = np.kron(np.eye(Np), self.Wy)
         S = np.eye(Nu * m) - np.kron(np.eye(Nu, k=-1), np.eye(m))   # moves: S U - E u_prev
@@ -354,7 +363,9 @@ class CondensedQp:
         E[:m] = np.eye(m)
         self.S, self.E = S, E
         Wdu_all = np.kron(np.eye(Nu), self.Wdu)
-        Wu_all = np.kron(np.eye(Nu), self.Wu)
+        mult = np.ones(Nu)
+        mult[-1] = Np - Nu + 1                                       # u_{Nu-1} held to Np-1
+        Wu_all = np.kron(np.diag(mult), self.Wu)
         self.Wy_all, self.Wdu_all, self.Wu_all = Wy_all, Wdu_all, Wu_all
         self.P = Gam.T @ Wy_all @ Gam + Wu_all + S.T @ Wdu_all @ S
         self.P = 0.5 * (self.P + self.P.T)
@@ -381,11 +392,12 @@ class OsqpMpc:
     output disturbance estimate (offset-free): the benchmark's OSQP peer of
     ``fracpp.control.Mpc``, and the study's stand-in controller where the latter is absent.
 
-    The model state is propagated open loop with the applied inputs; ``d = y - C x``.
+    The model state is propagated open loop with the applied inputs; ``d = y - C x - D u_prev``
+    (the input held until the measurement), as ``fracpp.control.Mpc`` does.
 
     Parameters
     ----------
-    model : object with numpy ``A, B, C, D`` (``D = 0``), ``Ts``, ``input_map = "linear"``
+    model : object with numpy ``A, B, C, D``, ``Ts``, ``input_map = "linear"``
     Np, Nu : int
     wy, wu, wdu : float or array_like
         Diagonal weights.
@@ -443,7 +455,7 @@ class OsqpMpc:
         """Measured outputs (p,) and references (p,) (or (Np, p): a preview) in, input (m,) out."""
         qp = self.qp
         y = np.asarray(y, dtype=float).reshape(qp.p)
-        self.d = y - qp.C @ self.x
+        self.d = y - qp.C @ self.x - qp.D @ self.u_prev
         q = qp.linear_term(self.x, self.d, r, self.u_prev)
         lo, hi = self._bounds(self.u_prev)
         self._solver.update(q=2 * q, l=np.maximum(lo, -1e20), u=np.minimum(hi, 1e20))
@@ -817,7 +829,36 @@ def study_controllers(Ts=TS, wy=(1.0, 0.5), wdu=1e-4, fo_horizons=(40, 10), int_
         "integer MPC": OsqpMpc(int_model, *int_horizons, wy=wy, wdu=wdu, **bounds),
         "decentralized PI": decentralized_pi(Ts),
     }
+    for name, (model, (Np, Nu)) in (("FO MPC", (fo_model, fo_horizons)),
+                                    ("integer MPC", (int_model, int_horizons))):
+        ctrls[name].description = (f"OSQP stand-in MPC, Np {Np}, Nu {Nu}, W_y diag{tuple(wy)}, "
+                                   f"W_du {wdu:g}, |u| <= {U_LIMIT:g}; model: {model.description}")
+    ctrls["integer MPC"].fit = fit
     return ctrls
+
+
+def _setup_markdown(controllers):
+    """What each controller is, and the integer FOPDT fits (the baseline's models)."""
+    lines = ["# Section 5.6 study: controllers", ""]
+    for name, c in controllers.items():
+        lines.append(f"- **{name}**: {getattr(c, 'description', type(c).__name__)}")
+    for name, c in controllers.items():
+        fit = getattr(c, "fit", None)
+        if fit is None:
+            continue
+        lines += ["", f"## {name}: FOPDT models with alpha = 1", "",
+                  f"Least-squares (ISE) fits of K exp(-L s)/(T s + 1) to the unit-step responses of "
+                  f"the FO elements (Mittag-Leffler closed form) on 0..{fit.horizon:g} s at "
+                  f"{fit.dt:g} s (fracpp.identify.fit_fopdt, order held at 1).", "",
+                  "| element | FO K | FO T | FO alpha | K | T (s) | L (s) | rms error / abs(K) |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for i in range(2):
+            for j in range(2):
+                K, T, a = fit.source[i][j]
+                p = fit.params[i][j]
+                lines.append(f"| y{i + 1} <- u{j + 1} | {K:g} | {T:g} | {a:g} | {p['K']:.4g} | "
+                             f"{p['T']:.4g} | {p['L']:.3g} | {fit.rms_error[i, j]:.3g} |")
+    return "\n".join(lines) + "\n"
 
 
 @dataclass
@@ -950,6 +991,8 @@ def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controll
     files.append(folder / f"{mode}_table.csv")
     (folder / f"{mode}_table.md").write_text(study.table_markdown() + "\n")
     files.append(folder / f"{mode}_table.md")
+    (folder / f"{mode}_setup.md").write_text(_setup_markdown(controllers))
+    files.append(folder / f"{mode}_setup.md")
     if plots:
         files += _plot_runs(runs, folder, mode)
     return study

@@ -1,6 +1,7 @@
 """Benchmark: the MPC's solve time per step against OSQP, do-mpc (CasADi/IPOPT) and SciPy SLSQP.
 
-Run: ``.venv/bin/python bench/bench_control_mpc.py [--steps 200]`` (about a minute).
+Run: ``.venv/bin/python bench/bench_control_mpc.py [--steps 120] [--budget 1e-3]`` (a few minutes:
+do-mpc and SLSQP take a large fraction of a second per step).
 
 The problem of the issue's "Performance" section: 2 x 2, ``Np = 40``, ``Nu = 10`` (20 decision
 variables), input bounds ``[-255, 255]`` and rate bounds ``[-20, 20]`` counts per sample, on the
@@ -18,8 +19,11 @@ Oustaloup stand-in of :mod:`fracpp.lab.mpc_study`), ``W_y = diag(1, 0.5)``, ``W_
    - SciPy SLSQP on the condensed QP with its analytic gradient.
    Per solver: median, 95th percentile and worst solve time, and the cost relative to the best
    of all solvers at the same step (each plan evaluated by one numpy cost function).
-2. The switched (nonlinear) case, reported separately: fracpp's ``Mpc`` on the switched model
-   of eqs. 5.13/5.14 where it exists.
+   fracpp's ``Mpc`` warm (the loop's controller) and cold (reset to the step's state, no previous
+   plan) with a time budget per step: median, worst and the budget-hit rate.
+2. The switched (nonlinear) case, reported separately: fracpp's ``Mpc`` on the switched model of
+   eqs. 5.13/5.14 (``switched_mpc_model``), against OSQP on the convex QP restricted to heating
+   (``u <= 0``, the branch the references need), each plan evaluated by the switched cost.
 """
 from __future__ import annotations
 
@@ -186,14 +190,43 @@ class DoMpcPeer:
         return U, elapsed
 
 
-class OsqpDriver:
-    """The loop's controller when fracpp's Mpc is absent: OSQP at high accuracy."""
+class FracppPeer:
+    """``fracpp.control.Mpc`` posed the same problem: the measurement handed to ``step`` is
+    ``C x + D u_prev + d``, so that its disturbance estimate is ``d`` when its model state is
+    ``x``. ``warm``: one controller driving the loop (its state is the loop's); cold: a
+    controller reset to ``(x, u_prev)`` before each step (no previous plan)."""
 
-    def __init__(self, qp):
-        self.peer = OsqpPeer(qp)
+    def __init__(self, model, warm=True, Np=NP, Nu=NU, **options):
+        self.model = model
+        self.warm = warm
+        self.Nu = Nu
+        self.mpc = fc.Mpc(model, Np, Nu, wy=WY, wdu=WDU, u_min=-U_MAX, u_max=U_MAX, du_min=-DU_MAX,
+                          du_max=DU_MAX, **options)
+        self.C, self.D = np.asarray(model.C), np.asarray(model.D)
+        self.statuses = {}
 
-    def plan(self, x, d, r, u_prev):
-        return self.peer.solve(x, d, r, u_prev)
+    def _v(self, u):
+        if self.model.input_map == "split_sign":
+            return np.concatenate([np.maximum(u, 0), np.minimum(u, 0)])
+        return u
+
+    def solve(self, x, d, r, u_prev):
+        if not self.warm:
+            self.mpc.reset(x, u_prev)
+        y = self.C @ x + self.D @ self._v(u_prev) + d
+        t0 = time.perf_counter()
+        self.mpc.step(y, r)
+        wall = time.perf_counter() - t0
+        st = self.mpc.status
+        key = str(st.status)
+        self.statuses[key] = self.statuses.get(key, 0) + 1
+        U = np.asarray(self.mpc.planned_inputs())[:, :self.Nu].T.reshape(-1)
+        self.wall = wall
+        return U, float(st.solve_time)
+
+
+def _have_fracpp_mpc():
+    return hasattr(fc, "Mpc") and callable(getattr(fc, "switched_mpc_model", None))
 
 
 def _stats(times):
@@ -201,17 +234,33 @@ def _stats(times):
     return np.median(t), np.percentile(t, 95), np.max(t)
 
 
-def linear_case(steps):
+def _table(peers, times, costs, ref_name):
+    print(f"   {'solver':<30}{'median ms':>10}{'p95 ms':>9}{'worst ms':>10}"
+          f"{'cost rel. best: median':>24}{'max':>10}")
+    for name in peers:
+        med, p95, mx = _stats(times[name])
+        c = np.asarray(costs[name])
+        print(f"   {name:<30}{med:>10.3f}{p95:>9.3f}{mx:>10.3f}{np.median(c):>24.1e}{np.max(c):>10.1e}")
+    ref = np.median(np.asarray(times[ref_name]))
+    print(f"   ratios of median solve time to {ref_name}: "
+          + ", ".join(f"{n} {np.median(times[n]) / ref:.3g}" for n in peers if n != ref_name))
+
+
+def linear_case(steps, budget):
     model, how = prediction_model()
     qp = ms.CondensedQp(model, NP, NU, WY, 0.0, WDU)
     print(f"1. linear case: 2 x 2, Np {NP}, Nu {NU} ({NU * 2} decision variables), |u| <= {U_MAX:g}, "
           f"|du| <= {DU_MAX:g}; model: {how}, {qp.n} states, Ts {ms.TS} s; {steps} closed-loop steps")
-    peers = {"OSQP warm": OsqpPeer(qp, warm=True), "OSQP cold (setup+solve)": OsqpPeer(qp, warm=False),
-             "SciPy SLSQP": SlsqpPeer(qp)}
+    peers = {}
+    if _have_fracpp_mpc():
+        peers["fracpp Mpc warm"] = FracppPeer(model, warm=True, time_budget=budget)
+        peers["fracpp Mpc cold"] = FracppPeer(model, warm=False, time_budget=budget)
+    peers.update({"OSQP warm": OsqpPeer(qp, warm=True), "OSQP cold (setup+solve)": OsqpPeer(qp, warm=False),
+                  "SciPy SLSQP": SlsqpPeer(qp)})
     t0 = time.perf_counter()
     peers["do-mpc (IPOPT)"] = DoMpcPeer(model)
     print(f"   do-mpc setup {time.perf_counter() - t0:.2f} s")
-    driver = OsqpDriver(qp)
+    driver = "fracpp Mpc warm" if "fracpp Mpc warm" in peers else "OSQP warm"
     times = {k: [] for k in peers}
     costs = {k: [] for k in peers}
     x = np.zeros(qp.n)
@@ -219,35 +268,96 @@ def linear_case(steps):
     d = np.zeros(2)
     for k in range(steps):
         r = np.array([2.0, 5.0]) if k < steps // 2 else np.array([1.5, 4.0])
-        step_costs = {}
+        step_costs, plans = {}, {}
         for name, peer in peers.items():
             U, dt = peer.solve(x, d, r, u_prev)
             times[name].append(dt)
+            plans[name] = U
             step_costs[name] = qp.cost(U, x, d, r, u_prev)
-        U, _ = driver.plan(x, d, r, u_prev)
         best = min(step_costs.values())
         scale = max(abs(best), 1e-12)
         for name in peers:
             costs[name].append((step_costs[name] - best) / scale)
-        u = np.clip(U[:2], -U_MAX, U_MAX)
+        u = np.clip(plans[driver][:2], -U_MAX, U_MAX)
         x = qp.A @ x + qp.B @ u
         u_prev = u
-    print(f"   {'solver':<26}{'median ms':>10}{'p95 ms':>9}{'worst ms':>10}{'cost rel. best (median, max)':>32}")
-    ref = np.median(np.asarray(times["OSQP warm"]))
-    for name in peers:
-        med, p95, mx = _stats(times[name])
-        c = np.asarray(costs[name])
-        print(f"   {name:<26}{med:>10.3f}{p95:>9.3f}{mx:>10.3f}{np.median(c):>16.1e}{np.max(c):>16.1e}")
-    print("   ratios of median solve time to OSQP warm: "
-          + ", ".join(f"{n} {np.median(times[n]) / ref:.2f}" for n in peers))
+    print(f"   the loop is driven by {driver}; fracpp's times are its status.solve_time (C++), the "
+          "others' wall time around the solve call")
+    _table(peers, times, costs, "OSQP warm")
+    for name in ("fracpp Mpc warm", "fracpp Mpc cold"):
+        if name in peers:
+            n_budget = peers[name].statuses.get("time_budget", 0) + peers[name].statuses.get(
+                "MpcSolveStatus.time_budget", 0)
+            print(f"   {name}: budget {budget * 1e3:g} ms hit in {n_budget} of {steps} steps; "
+                  f"statuses {peers[name].statuses}")
+    print()
+
+
+def switched_case(steps, budget):
+    print("2. switched case (split_sign, eqs. 5.13/5.14 by sign of each input): same horizons and bounds")
+    if not _have_fracpp_mpc():
+        print("   fracpp.control.Mpc / switched_mpc_model are not on this branch: not run")
+        print()
+        return
+    cooling, heating = ms.peltier_models()
+    model = fc.switched_mpc_model(cooling, heating, ms.TS, method="kernel")
+    A, B, C, D = (np.asarray(getattr(model, k)) for k in "ABCD")
+    m = 2
+    lin = ms.CondensedQp(type("Lin", (), dict(A=A, B=B, C=C, D=D, input_map="linear"))(), NP, NU, WY, 0.0, WDU)
+
+    def split(U):
+        Um = U.reshape(NU, m)
+        return np.hstack([np.maximum(Um, 0), np.minimum(Um, 0)]).reshape(-1)
+
+    def cost(U, x, d, r, u_prev):
+        """J of the switched model: outputs of the split inputs, move weights on u."""
+        e = lin.offset(x, d, r) + lin.Gamma @ split(U)
+        du = U.reshape(NU, m) - np.vstack([u_prev, U.reshape(NU, m)[:-1]])
+        return float(e @ lin.Wy_all @ e + WDU * np.sum(du**2))
+
+    heat = type("Heat", (), dict(A=A, B=B[:, m:], C=C, D=D[:, m:], input_map="linear"))()
+    hqp = ms.CondensedQp(heat, NP, NU, WY, 0.0, WDU)
+    osqp_heat = OsqpPeer(hqp, warm=True)
+    n = NU * m
+    osqp_heat._bounds = lambda u_prev: (np.concatenate([np.full(n, -U_MAX), np.full(n, -DU_MAX) + hqp.E @ u_prev]),
+                                         np.concatenate([np.zeros(n), np.full(n, DU_MAX) + hqp.E @ u_prev]))
+    peers = {"fracpp Mpc warm": FracppPeer(model, warm=True, time_budget=budget),
+             "fracpp Mpc cold": FracppPeer(model, warm=False, time_budget=budget),
+             "OSQP, heating orthant (u <= 0)": osqp_heat}
+    times = {k: [] for k in peers}
+    costs = {k: [] for k in peers}
+    x = np.zeros(A.shape[0])
+    u_prev = np.zeros(m)
+    d = np.zeros(2)
+    for k in range(steps):
+        r = np.array([2.0, 5.0]) if k < steps // 2 else np.array([1.5, 4.0])
+        vals, plans = {}, {}
+        for name, peer in peers.items():
+            U, dt = peer.solve(x, d, r, u_prev)
+            times[name].append(dt)
+            plans[name] = U
+            vals[name] = cost(U, x, d, r, u_prev)
+        best = min(vals.values())
+        for name in peers:
+            costs[name].append((vals[name] - best) / max(abs(best), 1e-12))
+        u = np.clip(plans["fracpp Mpc warm"][:m], -U_MAX, U_MAX)
+        x = A @ x + B @ np.concatenate([np.maximum(u, 0), np.minimum(u, 0)])
+        u_prev = u
+    print(f"   model: {model.description}, {A.shape[0]} states; OSQP solves the convex QP restricted to "
+          "u <= 0 (heating only): an upper bound of the optimum, reached when no input should cool")
+    _table(peers, times, costs, "OSQP, heating orthant (u <= 0)")
+    for name in ("fracpp Mpc warm", "fracpp Mpc cold"):
+        print(f"   {name}: statuses {peers[name].statuses}")
     print()
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--steps", type=int, default=200, help="closed-loop steps")
+    p.add_argument("--steps", type=int, default=120, help="closed-loop steps")
+    p.add_argument("--budget", type=float, default=1e-3, help="fracpp Mpc's time budget per step (s)")
     args = p.parse_args(argv)
-    linear_case(args.steps)
+    linear_case(args.steps, args.budget)
+    switched_case(args.steps, args.budget)
 
 
 if __name__ == "__main__":

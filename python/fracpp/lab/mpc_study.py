@@ -920,6 +920,21 @@ def _plot_runs(runs, folder, mode):
         axes[0].set_title(f"inputs under {run.name} ({mode})")
         axes[1].set_xlabel("time (s)")
         files.append(save_figure(fig, pathlib.Path(folder) / f"{mode}_{slug}_inputs.png"))
+    fig, axes = plt.subplots(2, 2, figsize=(11, 6), sharex=True)
+    for run in runs:
+        for i in range(2):
+            axes[0, i].plot(run.time, run.outputs[:, i], lw=1.2, label=run.name)
+            axes[1, i].step(run.time, run.inputs[:, i], where="post", lw=1.0, label=run.name)
+    for i in range(2):
+        if runs:
+            axes[0, i].plot(runs[0].time, runs[0].reference[:, i], "k--", lw=1, label="reference")
+        axes[0, i].set(title=f"y{i + 1}", ylabel="degC")
+        axes[1, i].set(title=f"u{i + 1}", ylabel="PWM counts", xlabel="time (s)")
+        for a in axes[:, i]:
+            a.grid(True, alpha=0.3)
+            a.legend(fontsize=7)
+    fig.suptitle(f"section 5.6 comparison ({mode})")
+    files.append(save_figure(fig, pathlib.Path(folder) / f"{mode}_comparison.png"))
     return files
 
 

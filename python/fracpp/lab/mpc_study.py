@@ -817,22 +817,48 @@ def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=1
 
 # --- the study -------------------------------------------------------------------------------
 
-def study_controllers(Ts=TS, wy=(1.0, 0.5), wdu=1e-4, fo_horizons=(40, 10), int_horizons=(30, 20)):
-    """The three controllers of section 5.6 (dict name -> controller), with this module's
-    stand-in MPC (:class:`OsqpMpc`, linear models) where ``fracpp.control.Mpc`` is absent."""
+def study_controllers(Ts=TS, wy=(1.0, 0.5), wdu=1e-3, fo_horizons=(40, 10), int_horizons=(30, 20),
+                      **mpc_options):
+    """The three controllers of section 5.6 (dict name -> controller).
+
+    - "FO MPC": ``fracpp.control.Mpc`` (``Np, Nu = fo_horizons``) on
+      ``switched_mpc_model(5.13, 5.14)`` (the exact kernel predictor), each element with the loop's
+      sample of delay;
+    - "integer MPC": ``Mpc`` (``int_horizons``) on the alpha = 1 FOPDT fits of eq. 5.14
+      (:func:`fit_integer_models`; ``method="integer"``, exact ZOH) with that delay added: one
+      linear model, as MATLAB's MPC of the dissertation;
+    - "decentralized PI": :func:`decentralized_pi`.
+
+    Both MPCs: ``W_y = diag(wy)``, move weight ``wdu`` (the dissertation gives only ``W_y``; a
+    small move weight keeps the problem strictly convex while tracking dominates), ``|u| <= 255``,
+    offset-free by the constant output disturbance estimate; ``mpc_options`` go to ``Mpc``.
+    Where ``fracpp.control.Mpc`` is absent, the MPCs are :class:`OsqpMpc` on linear stand-in models.
+    """
+    from .. import control as fc
+
     bounds = dict(u_min=-U_LIMIT, u_max=U_LIMIT)
-    fo_model = _oustaloup_prediction_model(HEATING, Ts)
     fit = fit_integer_models(HEATING, dt=Ts)
-    int_model = _integer_prediction_model(fit, Ts)
-    ctrls = {
-        "FO MPC": OsqpMpc(fo_model, *fo_horizons, wy=wy, wdu=wdu, **bounds),
-        "integer MPC": OsqpMpc(int_model, *int_horizons, wy=wy, wdu=wdu, **bounds),
-        "decentralized PI": decentralized_pi(Ts),
-    }
-    for name, (model, (Np, Nu)) in (("FO MPC", (fo_model, fo_horizons)),
-                                    ("integer MPC", (int_model, int_horizons))):
-        ctrls[name].description = (f"OSQP stand-in MPC, Np {Np}, Nu {Nu}, W_y diag{tuple(wy)}, "
-                                   f"W_du {wdu:g}, |u| <= {U_LIMIT:g}; model: {model.description}")
+    real_mpc = hasattr(fc, "Mpc") and callable(getattr(fc, "switched_mpc_model", None))
+    if real_mpc:
+        cooling, heating = peltier_models(delay=Ts)
+        fo_model = fc.switched_mpc_model(cooling, heating, Ts, method="kernel")
+        integer = tf_matrix([[_element_tf(p["K"], p["T"], 1.0, p["L"] + Ts) for p in row]
+                             for row in fit.params])
+        int_model = fc.mpc_model(integer, Ts, method="integer")
+        make = lambda model, Np, Nu: fc.Mpc(model, Np, Nu, wy=wy, wdu=wdu, **bounds, **mpc_options)
+        kind = "fracpp.control.Mpc"
+    else:
+        fo_model = _oustaloup_prediction_model(HEATING, Ts)
+        int_model = _integer_prediction_model(fit, Ts)
+        make = lambda model, Np, Nu: OsqpMpc(model, Np, Nu, wy=wy, wdu=wdu, **bounds)
+        kind = "OSQP stand-in MPC"
+    ctrls = {"FO MPC": make(fo_model, *fo_horizons), "integer MPC": make(int_model, *int_horizons),
+             "decentralized PI": decentralized_pi(Ts)}
+    for name, model, (Np, Nu) in (("FO MPC", fo_model, fo_horizons),
+                                  ("integer MPC", int_model, int_horizons)):
+        ctrls[name].description = (f"{kind}, Np {Np}, Nu {Nu}, W_y diag{tuple(wy)}, W_du {wdu:g}, "
+                                   f"|u| <= {U_LIMIT:g}; model: {model.description} "
+                                   f"({model.A.shape[0]} states)")
     ctrls["integer MPC"].fit = fit
     return ctrls
 

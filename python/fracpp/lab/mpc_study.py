@@ -690,7 +690,13 @@ class BoardPlatform:
         return self._y.copy(), np.asarray(s.applied, dtype=float)
 
     def ticks(self, n):
-        return self.board.loop(self.period, overrun="skip", ticks=n)
+        self.loop = self.board.loop(self.period, overrun="skip", ticks=n)
+        return self.loop
+
+    def loop_text(self):
+        """Timing of the host loop and the readings replaced (for the run's message)."""
+        st = self.loop.stats()
+        return f"; {st.missed} missed ticks, {self.bad_readings} bad readings"
 
     def close(self):
         self.board.safe()
@@ -810,7 +816,9 @@ def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=1
         # the input applied over [t_k, t_{k+1}) is the one of tick k + 1's record
         u_held = np.vstack([us[on][1:], us[on][-1:]])
         run.metrics = [step_metrics(t[on], ys[on, i], ref[i], y0[i], u_held[:, i]) for i in range(2)]
+    loop_text = getattr(platform, "loop_text", None)
     run.message = (f"{name} on the {platform.name}: {int(np.count_nonzero(on))} ticks at {period:g} s"
+                   + ("" if loop_text is None else loop_text())
                    + ("" if error is None else f"; stopped by {type(error).__name__}: {error}"))
     return run
 

@@ -44,8 +44,10 @@ import numpy as np
 
 from ..control import FoPidBlock, simc
 from ..identify import fit_fopdt, model_step_response
+from ..lti import Fotf
 from ..mimo import tf_matrix
 from ..stepper import FractionalStepper, PseudoStateSpace
+from ._peltier import PeltierEmulator
 from .board import connect
 from .control import loop_model
 from .experiments import _readings_ok
@@ -75,8 +77,6 @@ HEATING = (((-0.158, 15.7, 0.8), (-0.035, 15.9, 0.8)),
 
 
 def _element_tf(K, T, alpha, delay=0.0):
-    from ..lti import Fotf
-
     return Fotf([K], [0.0], [T, 1.0], [alpha, 0.0], delay=delay)
 
 
@@ -595,8 +595,6 @@ class SimulatedPlatform:
 
     def __init__(self, ambient_c=AMBIENT_C, period=TS, true_model=None):
         if true_model is None:
-            from ._peltier import PeltierEmulator
-
             emu = PeltierEmulator(speed=1.0, ambient_c=float(ambient_c), noise=False)
             true_model = emu.true_model()
         self.true_model = true_model

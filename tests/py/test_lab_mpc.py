@@ -4,7 +4,8 @@ References: closed forms of first- and second-order step responses (IAE, oversho
 time, effort); the Mittag-Leffler step responses of eqs. 5.13/5.14 summed by mpmath and a
 least-squares fit by scipy (for the integer FOPDT fit); the references themselves (offset-free
 tracking of the switched plant); the unconstrained least-squares move computed in the test from
-simulated unit-move responses (for the OSQP peer); the emulator's own record (Historian CSV).
+simulated unit-move responses (for the OSQP peer); the emulator's own record (Historian CSV) and
+its zone temperatures (for the simulated platform).
 """
 import math
 
@@ -118,6 +119,27 @@ def test_models_are_the_emulators_plant():
             for j in range(2):
                 e = truth[key][i][j]
                 assert (e["gain"], e["time_constant"], e["alpha"]) == block[i][j]
+
+
+def test_simulated_platform_is_the_emulators_plant():
+    """The same input sequence through the protocol (lockstep, no noise) and through the
+    simulation: the emulator's zone temperatures (its status) and the simulated ones agree, on
+    the heating and cooling branches and the hot side (u = 255)."""
+    us = [(-100, -40)] * 40 + [(60, -200)] * 40 + [(255, 255)] * 20
+    sim = lab.SimulatedPlatform()
+    zones, ys = [], []
+    with lab.connect("emulator", speed=50, in_process=True, lockstep=True, ambient_c=lab.AMBIENT_C,
+                     noise=False, seed=1) as board:
+        board.arm()
+        lease = board.lease_for(lab.TS)
+        for u in us:
+            board.set_and_read(u[0], u[1], lease)
+            zones.append(board.emulator.emulator.status()["zones_c"])
+            ys.append(sim.exchange(u)[0])
+            board.wait(lab.TS)
+    zones, ys = np.array(zones), np.array(ys)
+    assert np.ptp(zones[:, 0]) > 3.0          # the run moved the plate
+    np.testing.assert_allclose(ys, zones, atol=1e-9)
 
 
 # --- the OSQP peer -----------------------------------------------------------------------------

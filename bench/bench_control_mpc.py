@@ -56,14 +56,16 @@ def prediction_model():
 
 
 class OsqpPeer:
-    """OSQP on the condensed QP: ``warm`` keeps one solver (update + solve), else a new one."""
+    """OSQP on the condensed QP: ``warm`` keeps one solver (update + solve), else a new one;
+    inputs in ``[u_min, u_max]``, moves within ``+-DU_MAX``."""
 
-    def __init__(self, qp, warm=True):
+    def __init__(self, qp, warm=True, u_min=-U_MAX, u_max=U_MAX):
         import osqp
 
         self.osqp = osqp
         self.qp = qp
         self.warm = warm
+        self.u_min, self.u_max = u_min, u_max
         m, Nu = qp.m, qp.Nu
         self.Acon = sparse.csc_matrix(np.vstack([np.eye(Nu * m), qp.S]))
         self.P = sparse.csc_matrix(np.triu(2 * qp.P))
@@ -72,8 +74,8 @@ class OsqpPeer:
     def _bounds(self, u_prev):
         qp = self.qp
         n = qp.Nu * qp.m
-        lo = np.concatenate([np.full(n, -U_MAX), np.full(n, -DU_MAX) + qp.E @ u_prev])
-        hi = np.concatenate([np.full(n, U_MAX), np.full(n, DU_MAX) + qp.E @ u_prev])
+        lo = np.concatenate([np.full(n, self.u_min), np.full(n, -DU_MAX) + qp.E @ u_prev])
+        hi = np.concatenate([np.full(n, self.u_max), np.full(n, DU_MAX) + qp.E @ u_prev])
         return lo, hi
 
     def solve(self, x, d, r, u_prev):
@@ -87,7 +89,10 @@ class OsqpPeer:
         else:
             self.solver.update(q=q, l=lo, u=hi)
         res = self.solver.solve(raise_error=False)
-        return res.x, time.perf_counter() - t0
+        elapsed = time.perf_counter() - t0
+        if res.info.status_val not in (1, 2):   # solved, solved inaccurate
+            return np.full(q.size, np.nan), elapsed
+        return res.x, elapsed
 
 
 class SlsqpPeer:
@@ -240,7 +245,9 @@ def _table(peers, times, costs, ref_name):
     for name in peers:
         med, p95, mx = _stats(times[name])
         c = np.asarray(costs[name])
-        print(f"   {name:<30}{med:>10.3f}{p95:>9.3f}{mx:>10.3f}{np.median(c):>24.1e}{np.max(c):>10.1e}")
+        failed = int(np.count_nonzero(~np.isfinite(c)))
+        print(f"   {name:<30}{med:>10.3f}{p95:>9.3f}{mx:>10.3f}{np.nanmedian(c):>24.1e}{np.nanmax(c):>10.1e}"
+              + (f"  ({failed} steps without a solution)" if failed else ""))
     ref = np.median(np.asarray(times[ref_name]))
     print(f"   ratios of median solve time to {ref_name}: "
           + ", ".join(f"{n} {np.median(times[n]) / ref:.3g}" for n in peers if n != ref_name))
@@ -274,7 +281,7 @@ def linear_case(steps, budget):
             times[name].append(dt)
             plans[name] = U
             step_costs[name] = qp.cost(U, x, d, r, u_prev)
-        best = min(step_costs.values())
+        best = np.nanmin(list(step_costs.values()))
         scale = max(abs(best), 1e-12)
         for name in peers:
             costs[name].append((step_costs[name] - best) / scale)
@@ -317,10 +324,7 @@ def switched_case(steps, budget):
 
     heat = type("Heat", (), dict(A=A, B=B[:, m:], C=C, D=D[:, m:], input_map="linear"))()
     hqp = ms.CondensedQp(heat, NP, NU, WY, 0.0, WDU)
-    osqp_heat = OsqpPeer(hqp, warm=True)
-    n = NU * m
-    osqp_heat._bounds = lambda u_prev: (np.concatenate([np.full(n, -U_MAX), np.full(n, -DU_MAX) + hqp.E @ u_prev]),
-                                         np.concatenate([np.zeros(n), np.full(n, DU_MAX) + hqp.E @ u_prev]))
+    osqp_heat = OsqpPeer(hqp, warm=True, u_max=0.0)
     peers = {"fracpp Mpc warm": FracppPeer(model, warm=True, time_budget=budget),
              "fracpp Mpc cold": FracppPeer(model, warm=False, time_budget=budget),
              "OSQP, heating orthant (u <= 0)": osqp_heat}
@@ -337,7 +341,7 @@ def switched_case(steps, budget):
             times[name].append(dt)
             plans[name] = U
             vals[name] = cost(U, x, d, r, u_prev)
-        best = min(vals.values())
+        best = np.nanmin(list(vals.values()))
         for name in peers:
             costs[name].append((vals[name] - best) / max(abs(best), 1e-12))
         u = np.clip(plans["fracpp Mpc warm"][:m], -U_MAX, U_MAX)

@@ -386,6 +386,8 @@ def _parser():
                     help="emulator clock in lockstep with the host (no real time)")
     mp.add_argument("--seed", type=int, default=0, help="emulator seed (integer)")
     mp.add_argument("--no-noise", action="store_true", help="emulator sensors without noise")
+    mp.add_argument("--extended", action="store_true",
+                    help="also the FO MPC on Oustaloup's realization (eq. 4.38)")
 
     labp = sub.add_parser("lab", formatter_class=_Formatter,
                           help="the Peltier board and its emulator")
@@ -481,7 +483,8 @@ def _mpc_study(args):
     from .lab import run_mpc_study
 
     study = run_mpc_study(args.out, mode=args.mode, duration=args.duration, speed=args.speed,
-                          lockstep=args.lockstep, seed=args.seed, noise=not args.no_noise)
+                          lockstep=args.lockstep, seed=args.seed, noise=not args.no_noise,
+                          extended=args.extended)
     print(study.table_markdown())
     for run in study.runs:
         print(run.message)

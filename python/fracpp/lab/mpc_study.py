@@ -51,6 +51,7 @@ from ._peltier import PeltierEmulator
 from .board import connect
 from .control import loop_model
 from .experiments import _readings_ok
+from .historian import _slug
 
 __all__ = ["TS", "AMBIENT_C", "REFERENCE_C", "U_LIMIT", "COOLING", "HEATING", "peltier_models",
            "step_metrics", "StepMetrics", "IntegerFit", "fit_integer_models", "DecentralizedPi",
@@ -824,7 +825,7 @@ def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=1
 # --- the study -------------------------------------------------------------------------------
 
 def study_controllers(Ts=TS, wy=(1.0, 0.5), wdu=1e-3, fo_horizons=(40, 10), int_horizons=(30, 20),
-                      **mpc_options):
+                      extended=False, **mpc_options):
     """The three controllers of section 5.6 (dict name -> controller).
 
     - "FO MPC": ``fracpp.control.Mpc`` (``Np, Nu = fo_horizons``) on
@@ -833,9 +834,11 @@ def study_controllers(Ts=TS, wy=(1.0, 0.5), wdu=1e-3, fo_horizons=(40, 10), int_
     - "integer MPC": ``Mpc`` (``int_horizons``) on the alpha = 1 FOPDT fits of eq. 5.14
       (:func:`fit_integer_models`; ``method="integer"``, exact ZOH) with that delay added: one
       linear model, as MATLAB's MPC of the dissertation;
-    - "decentralized PI": :func:`decentralized_pi`.
+    - "decentralized PI": :func:`decentralized_pi`;
+    - with ``extended``, "FO MPC (Oustaloup)": the FO MPC on the dissertation's route, each
+      ``s^alpha`` by Oustaloup (eq. 4.38) instead of the exact predictor.
 
-    Both MPCs: ``W_y = diag(wy)``, move weight ``wdu`` (the dissertation gives only ``W_y``; a
+    The MPCs: ``W_y = diag(wy)``, move weight ``wdu`` (the dissertation gives only ``W_y``; a
     small move weight keeps the problem strictly convex while tracking dominates), ``|u| <= 255``,
     offset-free by the constant output disturbance estimate; ``mpc_options`` go to ``Mpc``.
     Where ``fracpp.control.Mpc`` is absent, the MPCs are :class:`OsqpMpc` on linear stand-in models.
@@ -860,8 +863,12 @@ def study_controllers(Ts=TS, wy=(1.0, 0.5), wdu=1e-3, fo_horizons=(40, 10), int_
         kind = "OSQP stand-in MPC"
     ctrls = {"FO MPC": make(fo_model, *fo_horizons), "integer MPC": make(int_model, *int_horizons),
              "decentralized PI": decentralized_pi(Ts)}
-    for name, model, (Np, Nu) in (("FO MPC", fo_model, fo_horizons),
-                                  ("integer MPC", int_model, int_horizons)):
+    described = [("FO MPC", fo_model, fo_horizons), ("integer MPC", int_model, int_horizons)]
+    if extended and real_mpc:
+        oust_model = fc.switched_mpc_model(cooling, heating, Ts, method="oustaloup")
+        ctrls["FO MPC (Oustaloup)"] = make(oust_model, *fo_horizons)
+        described.append(("FO MPC (Oustaloup)", oust_model, fo_horizons))
+    for name, model, (Np, Nu) in described:
         ctrls[name].description = (f"{kind}, Np {Np}, Nu {Nu}, W_y diag{tuple(wy)}, W_du {wdu:g}, "
                                    f"|u| <= {U_LIMIT:g}; model: {model.description} "
                                    f"({model.A.shape[0]} states)")
@@ -926,13 +933,18 @@ class MpcStudy:
         return "\n".join(lines)
 
 
+def _file_stem(name):
+    """A controller's name as a file name stem ("FO MPC" -> "fo_mpc")."""
+    return _slug(name.lower().replace(" ", "_"))
+
+
 def _plot_runs(runs, folder, mode):
     from .plotting import _plt, save_figure
 
     plt = _plt()
     files = []
     for run in runs:
-        slug = run.name.lower().replace(" ", "_")
+        slug = _file_stem(run.name)
         fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
         for i, ax in enumerate(axes):
             ax.plot(run.time, run.outputs[:, i], lw=1.2, label=f"y{i + 1}")
@@ -982,7 +994,7 @@ def _write_run_csv(run, path):
 
 
 def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controllers=None, speed=1.0,
-              lockstep=False, seed=0, noise=True, plots=True):
+                  lockstep=False, seed=0, noise=True, plots=True, extended=False):
     """Run the section-5.6 comparison and write its table and figures to ``out``.
 
     Parameters
@@ -997,7 +1009,7 @@ def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controll
     duration, baseline : float
         Seconds of control per controller, and at rest before it.
     controllers : dict name -> controller, optional
-        Default :func:`study_controllers`.
+        Default :func:`study_controllers` (``extended``: with the Oustaloup FO MPC).
     speed, lockstep, seed, noise :
         Emulator options (:func:`fracpp.lab.connect`): real time is ``speed=1``; ``lockstep``
         runs as fast as the host can (tests).
@@ -1011,7 +1023,7 @@ def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controll
         raise ValueError(f"mode must be 'simulation' or 'emulator', got {mode!r}")
     folder = pathlib.Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    controllers = study_controllers() if controllers is None else dict(controllers)
+    controllers = study_controllers(extended=extended) if controllers is None else dict(controllers)
     runs, files = [], []
     for name, ctrl in controllers.items():
         if mode == "simulation":
@@ -1020,7 +1032,7 @@ def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controll
         else:
             with connect("emulator", speed=speed, in_process=True, lockstep=lockstep,
                          ambient_c=AMBIENT_C, seed=seed, noise=noise) as board:
-                slug = name.lower().replace(" ", "_")
+                slug = _file_stem(name)
                 with board.historian(folder, f"emulator_{slug}", controller=name,
                                      reference=list(REFERENCE_C), period=TS) as h:
                     platform = BoardPlatform(board, historian=h)
@@ -1028,7 +1040,7 @@ def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controll
                                                baseline=baseline))
                     files.append(h.path)
     for run in runs:
-        files.append(_write_run_csv(run, folder / f"{mode}_{run.name.lower().replace(' ', '_')}.csv"))
+        files.append(_write_run_csv(run, folder / f"{mode}_{_file_stem(run.name)}.csv"))
     study = MpcStudy(runs, mode, files, folder)
     with open(folder / f"{mode}_table.csv", "w", newline="") as f:
         w = csv.writer(f)

@@ -994,7 +994,8 @@ def _write_run_csv(run, path):
 
 
 def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controllers=None, speed=1.0,
-                  lockstep=False, seed=0, noise=True, plots=True, extended=False):
+                  lockstep=False, seed=0, noise=True, plots=True, extended=False, timeout=0.1,
+                  retries=5):
     """Run the section-5.6 comparison and write its table and figures to ``out``.
 
     Parameters
@@ -1013,6 +1014,9 @@ def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controll
     speed, lockstep, seed, noise :
         Emulator options (:func:`fracpp.lab.connect`): real time is ``speed=1``; ``lockstep``
         runs as fast as the host can (tests).
+    timeout, retries :
+        Serial link: seconds per attempt and attempts after the first (more than the board's
+        defaults: on a loaded host the emulator's thread can be late by a few hundred ms).
     plots : bool
 
     Returns
@@ -1031,7 +1035,8 @@ def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controll
             runs.append(run_study_loop(platform, ctrl, name, duration=duration, baseline=baseline))
         else:
             with connect("emulator", speed=speed, in_process=True, lockstep=lockstep,
-                         ambient_c=AMBIENT_C, seed=seed, noise=noise) as board:
+                         ambient_c=AMBIENT_C, seed=seed, noise=noise, timeout=timeout,
+                         retries=retries) as board:
                 slug = _file_stem(name)
                 with board.historian(folder, f"emulator_{slug}", controller=name,
                                      reference=list(REFERENCE_C), period=TS) as h:

@@ -253,3 +253,11 @@ def test_cli_mpc_study(tmp_path, capsys):
     with pytest.raises(SystemExit) as stop:
         main(["mpc-study", "--mode", "board"])
     assert stop.value.code == 2
+
+
+def test_moving_average_of_the_metrics():
+    y = np.arange(10.0)
+    # centred windows of 4 samples, truncated at the ends: computed here by hand
+    ref = np.array([np.mean(y[max(k - 2, 0):min(k + 2, 10)]) for k in range(10)])
+    np.testing.assert_allclose(ms._moving_average(y, 4), ref, rtol=1e-15)
+    np.testing.assert_array_equal(ms._moving_average(y, 1), y)

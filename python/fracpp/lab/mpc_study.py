@@ -753,14 +753,29 @@ class StudyRun:
         return float(np.median(st)), float(np.percentile(st, 95)), float(np.max(st))
 
 
+def _moving_average(y, width):
+    """Centred moving average over ``width`` samples (fewer at the ends)."""
+    if width <= 1:
+        return y
+    c = np.concatenate([[0.0], np.cumsum(y)])
+    k = np.arange(y.size)
+    lo = np.maximum(k - width // 2, 0)
+    hi = np.minimum(k - width // 2 + width, y.size)
+    return (c[hi] - c[lo]) / (hi - lo)
+
+
 def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=150.0,
-                   baseline=2.0, period=TS):
+                   baseline=2.0, period=TS, smooth=0.0):
     """Run ``controller`` (``step(y, r) -> u``, on deviations from rest) on ``platform``.
 
     ``baseline`` seconds at rest give the outputs at rest ``y0``; then at every tick the
     platform's ``exchange`` applies the input computed at the previous tick and returns the
     outputs, and ``controller.step(y - y0, r - y0)`` computes the next input. A fault or a broken
     link ends the run with the data so far; the platform is made safe at the end.
+
+    ``smooth`` (s): the metrics are taken on a centred moving average of the outputs over that
+    long (sensor noise of 0.03 degC is near the 2 % band of the 2 degC step), the records keep
+    the raw readings.
 
     Returns
     -------
@@ -814,7 +829,9 @@ def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=1
     if error is None and np.count_nonzero(on) >= 2:
         # the input applied over [t_k, t_{k+1}) is the one of tick k + 1's record
         u_held = np.vstack([us[on][1:], us[on][-1:]])
-        run.metrics = [step_metrics(t[on], ys[on, i], ref[i], y0[i], u_held[:, i]) for i in range(2)]
+        width = int(round(smooth / period))
+        run.metrics = [step_metrics(t[on], _moving_average(ys[on, i], width), ref[i], y0[i],
+                                    u_held[:, i]) for i in range(2)]
     loop_text = getattr(platform, "loop_text", None)
     run.message = (f"{name} on the {platform.name}: {int(np.count_nonzero(on))} ticks at {period:g} s"
                    + ("" if loop_text is None else loop_text())
@@ -995,7 +1012,7 @@ def _write_run_csv(run, path):
 
 def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controllers=None, speed=1.0,
                   lockstep=False, seed=0, noise=True, plots=True, extended=False, timeout=0.1,
-                  retries=5):
+                  retries=5, smooth=2.0):
     """Run the section-5.6 comparison and write its table and figures to ``out``.
 
     Parameters
@@ -1014,6 +1031,9 @@ def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controll
     speed, lockstep, seed, noise :
         Emulator options (:func:`fracpp.lab.connect`): real time is ``speed=1``; ``lockstep``
         runs as fast as the host can (tests).
+    smooth : float
+        Emulator mode: the metrics are taken on a centred moving average of the readings over
+        ``smooth`` seconds (:func:`run_study_loop`); the simulation has no noise and none.
     timeout, retries :
         Serial link: seconds per attempt and attempts after the first (more than the board's
         defaults: on a loaded host the emulator's thread can be late by a few hundred ms).
@@ -1042,7 +1062,7 @@ def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controll
                                      reference=list(REFERENCE_C), period=TS) as h:
                     platform = BoardPlatform(board, historian=h)
                     runs.append(run_study_loop(platform, ctrl, name, duration=duration,
-                                               baseline=baseline))
+                                               baseline=baseline, smooth=smooth))
                     files.append(h.path)
     for run in runs:
         files.append(_write_run_csv(run, folder / f"{mode}_{_file_stem(run.name)}.csv"))
@@ -1053,7 +1073,9 @@ def run_mpc_study(out, mode="simulation", duration=150.0, baseline=2.0, controll
         for row in study.table_rows():
             w.writerow(row[:2] + [f"{v:.6g}" for v in row[2:]])
     files.append(folder / f"{mode}_table.csv")
-    (folder / f"{mode}_table.md").write_text(study.table_markdown() + "\n")
+    note = ("" if mode == "simulation" or smooth <= 0 else
+            f"\nMetrics on a {smooth:g} s centred moving average of the readings (raw in the CSVs).\n")
+    (folder / f"{mode}_table.md").write_text(study.table_markdown() + "\n" + note)
     files.append(folder / f"{mode}_table.md")
     (folder / f"{mode}_setup.md").write_text(_setup_markdown(controllers))
     files.append(folder / f"{mode}_setup.md")

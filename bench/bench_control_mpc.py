@@ -253,7 +253,7 @@ def _table(peers, times, costs, ref_name):
           + ", ".join(f"{n} {np.median(times[n]) / ref:.3g}" for n in peers if n != ref_name))
 
 
-def linear_case(steps, budget):
+def linear_case(steps, budget, dompc_steps):
     model, how = prediction_model()
     qp = ms.CondensedQp(model, NP, NU, WY, 0.0, WDU)
     print(f"1. linear case: 2 x 2, Np {NP}, Nu {NU} ({NU * 2} decision variables), |u| <= {U_MAX:g}, "
@@ -277,19 +277,21 @@ def linear_case(steps, budget):
         r = np.array([2.0, 5.0]) if k < steps // 2 else np.array([1.5, 4.0])
         step_costs, plans = {}, {}
         for name, peer in peers.items():
+            if name == "do-mpc (IPOPT)" and k >= dompc_steps:
+                continue
             U, dt = peer.solve(x, d, r, u_prev)
             times[name].append(dt)
             plans[name] = U
             step_costs[name] = qp.cost(U, x, d, r, u_prev)
         best = np.nanmin(list(step_costs.values()))
         scale = max(abs(best), 1e-12)
-        for name in peers:
+        for name in step_costs:
             costs[name].append((step_costs[name] - best) / scale)
         u = np.clip(plans[driver][:2], -U_MAX, U_MAX)
         x = qp.A @ x + qp.B @ u
         u_prev = u
     print(f"   the loop is driven by {driver}; fracpp's times are its status.solve_time (C++), the "
-          "others' wall time around the solve call")
+          f"others' wall time around the solve call; do-mpc on the first {min(dompc_steps, steps)} steps")
     _table(peers, times, costs, "OSQP warm")
     for name in ("fracpp Mpc warm", "fracpp Mpc cold"):
         if name in peers:
@@ -359,8 +361,10 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=120, help="closed-loop steps")
     p.add_argument("--budget", type=float, default=1e-3, help="fracpp Mpc's time budget per step (s)")
+    p.add_argument("--dompc-steps", type=int, default=20,
+                   help="closed-loop steps do-mpc solves (the first ones; it takes about a second each)")
     args = p.parse_args(argv)
-    linear_case(args.steps, args.budget)
+    linear_case(args.steps, args.budget, args.dompc_steps)
     switched_case(args.steps, args.budget)
 
 

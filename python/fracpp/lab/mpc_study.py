@@ -658,11 +658,11 @@ class BoardPlatform:
     """The board or its emulator through the serial protocol: ``exchange(u)`` is one
     ``SET_AND_READ``; the outputs are the object temperatures of sensors 0 and 3 (a reading
     flagged not ok is replaced by the previous good one). Every sample goes to ``historian``.
+    ``name`` labels the runs ("emulator", or "board" for the hardware).
     """
 
-    name = "emulator"
-
-    def __init__(self, board, period=TS, historian=None, sensors=SENSORS):
+    def __init__(self, board, period=TS, historian=None, sensors=SENSORS, name="emulator"):
+        self.name = str(name)
         self.board = board
         self.period = float(period)
         self.historian = historian

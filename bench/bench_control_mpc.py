@@ -6,11 +6,10 @@ do-mpc and SLSQP take a large fraction of a second per step).
 The problem of the issue's "Performance" section: 2 x 2, ``Np = 40``, ``Nu = 10`` (20 decision
 variables), input bounds ``[-255, 255]`` and rate bounds ``[-20, 20]`` counts per sample, on the
 Peltier heating model (eq. 5.14) as a discrete linear prediction model at ``Ts = 0.2`` s (the
-exact FO predictor of ``fracpp.control.mpc_model(..., method="kernel")`` where it exists, else the
-Oustaloup stand-in of :mod:`fracpp.lab.mpc_study`), ``W_y = diag(1, 0.5)``, ``W_du = 1e-3``.
+exact FO predictor of ``fracpp.control.mpc_model(..., method="kernel")``), ``W_y = diag(1, 0.5)``,
+``W_du = 1e-3``.
 
-1. Linear case, one closed-loop run: the driver (fracpp's ``Mpc`` where it exists, else OSQP)
-   controls the nominal model (reference steps ``[2, 5]`` then ``[1.5, 4]`` degC above rest); at
+1. Linear case, one closed-loop run: fracpp's ``Mpc`` (warm) controls the nominal model (reference steps ``[2, 5]`` then ``[1.5, 4]`` degC above rest); at
    every step the same problem (model state, disturbance estimate, previous input, reference) is
    posed to every solver, each warm-started from its own previous solution:
    - OSQP on the condensed QP (condensed in numpy, :class:`fracpp.lab.mpc_study.CondensedQp`),
@@ -48,11 +47,9 @@ EPS = 1e-7
 
 
 def prediction_model():
-    """The heating model (eq. 5.14) as a discrete linear model, and how it was made."""
-    if callable(getattr(fc, "mpc_model", None)):
-        _, heating = ms.peltier_models()
-        return fc.mpc_model(heating, ms.TS, method="kernel"), "kernel (fracpp.control.mpc_model)"
-    return ms._oustaloup_prediction_model(ms.HEATING, ms.TS, loop_delay=0), "Oustaloup stand-in"
+    """The heating model (eq. 5.14) as the exact FO predictor, and how it was made."""
+    _, heating = ms.peltier_models()
+    return fc.mpc_model(heating, ms.TS, method="kernel"), "kernel (fracpp.control.mpc_model)"
 
 
 class OsqpPeer:
@@ -223,15 +220,11 @@ class FracppPeer:
         self.mpc.step(y, r)
         wall = time.perf_counter() - t0
         st = self.mpc.status
-        key = str(st.status)
+        key = getattr(st.status, "name", str(st.status))
         self.statuses[key] = self.statuses.get(key, 0) + 1
         U = np.asarray(self.mpc.planned_inputs())[:, :self.Nu].T.reshape(-1)
         self.wall = wall
         return U, float(st.solve_time)
-
-
-def _have_fracpp_mpc():
-    return hasattr(fc, "Mpc") and callable(getattr(fc, "switched_mpc_model", None))
 
 
 def _stats(times):
@@ -258,16 +251,14 @@ def linear_case(steps, budget, dompc_steps):
     qp = ms.CondensedQp(model, NP, NU, WY, 0.0, WDU)
     print(f"1. linear case: 2 x 2, Np {NP}, Nu {NU} ({NU * 2} decision variables), |u| <= {U_MAX:g}, "
           f"|du| <= {DU_MAX:g}; model: {how}, {qp.n} states, Ts {ms.TS} s; {steps} closed-loop steps")
-    peers = {}
-    if _have_fracpp_mpc():
-        peers["fracpp Mpc warm"] = FracppPeer(model, warm=True, time_budget=budget)
-        peers["fracpp Mpc cold"] = FracppPeer(model, warm=False, time_budget=budget)
+    peers = {"fracpp Mpc warm": FracppPeer(model, warm=True, time_budget=budget),
+             "fracpp Mpc cold": FracppPeer(model, warm=False, time_budget=budget)}
     peers.update({"OSQP warm": OsqpPeer(qp, warm=True), "OSQP cold (setup+solve)": OsqpPeer(qp, warm=False),
                   "SciPy SLSQP": SlsqpPeer(qp)})
     t0 = time.perf_counter()
     peers["do-mpc (IPOPT)"] = DoMpcPeer(model)
     print(f"   do-mpc setup {time.perf_counter() - t0:.2f} s")
-    driver = "fracpp Mpc warm" if "fracpp Mpc warm" in peers else "OSQP warm"
+    driver = "fracpp Mpc warm"
     times = {k: [] for k in peers}
     costs = {k: [] for k in peers}
     x = np.zeros(qp.n)
@@ -294,20 +285,14 @@ def linear_case(steps, budget, dompc_steps):
           f"others' wall time around the solve call; do-mpc on the first {min(dompc_steps, steps)} steps")
     _table(peers, times, costs, "OSQP warm")
     for name in ("fracpp Mpc warm", "fracpp Mpc cold"):
-        if name in peers:
-            n_budget = peers[name].statuses.get("time_budget", 0) + peers[name].statuses.get(
-                "MpcSolveStatus.time_budget", 0)
-            print(f"   {name}: budget {budget * 1e3:g} ms hit in {n_budget} of {steps} steps; "
-                  f"statuses {peers[name].statuses}")
+        n_budget = peers[name].statuses.get("time_budget", 0)
+        print(f"   {name}: budget {budget * 1e3:g} ms hit in {n_budget} of {steps} steps "
+              f"({100.0 * n_budget / steps:.1f} %); statuses {peers[name].statuses}")
     print()
 
 
 def switched_case(steps, budget):
     print("2. switched case (split_sign, eqs. 5.13/5.14 by sign of each input): same horizons and bounds")
-    if not _have_fracpp_mpc():
-        print("   fracpp.control.Mpc / switched_mpc_model are not on this branch: not run")
-        print()
-        return
     cooling, heating = ms.peltier_models()
     model = fc.switched_mpc_model(cooling, heating, ms.TS, method="kernel")
     A, B, C, D = (np.asarray(getattr(model, k)) for k in "ABCD")

@@ -28,7 +28,8 @@ def test_metrics_first_order_step_closed_forms():
     m = lab.step_metrics(t, y, y0 + step, y0, u)
     assert m.iae == pytest.approx(step * tau * (1.0 - math.exp(-T / tau)), rel=1e-6)
     assert m.overshoot == 0.0
-    assert m.settling_time == pytest.approx(tau * math.log(50.0), abs=1e-6)
+    # read at the first sample inside the band for good (python-control's step_info)
+    assert m.settling_time == pytest.approx(tau * math.log(50.0), abs=t[1])
     assert m.effort == pytest.approx(50.0 * T, rel=1e-12)
     assert m.peak_input == 50.0
 
@@ -43,7 +44,7 @@ def test_metrics_underdamped_overshoot_and_downward_step():
     m = lab.step_metrics(t, y, 28.0, 30.0)
     assert m.overshoot == pytest.approx(100 * math.exp(-zeta * math.pi / math.sqrt(1 - zeta**2)), rel=1e-6)
     # settling: the last time |1 - s| leaves the 2 % band, by a root search on the continuous
-    # response in the bracket of the last sample outside it
+    # response in the bracket of the last sample outside it (the metric reads the next sample)
     from scipy.optimize import brentq
 
     def err(x):
@@ -52,7 +53,7 @@ def test_metrics_underdamped_overshoot_and_downward_step():
 
     last = np.flatnonzero(np.abs(1 - s) > 0.02)[-1]
     ts = brentq(err, t[last], t[last + 1])
-    assert m.settling_time == pytest.approx(ts, abs=1e-5)
+    assert m.settling_time == pytest.approx(ts, abs=t[1])
     assert math.isnan(m.effort)
 
 

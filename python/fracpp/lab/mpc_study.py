@@ -42,7 +42,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..control import FoPidBlock, simc
+from .. import _core
+from ..control import FoPidBlock, Mpc, mpc_model, simc, switched_mpc_model
 from ..identify import fit_fopdt, model_step_response
 from ..lti import Fotf
 from ..mimo import tf_matrix
@@ -101,8 +102,8 @@ class StepMetrics:
     overshoot : float
         Largest excursion beyond the reference in the direction of the step, in % of the step.
     settling_time : float
-        Time after which ``|y - r|`` stays within ``band`` of the step (linear interpolation
-        between the samples); NaN if it never does.
+        First sample after which ``|y - r|`` stays within ``band`` of the step; NaN if the last
+        sample is outside.
     effort : float
         ``sum |u| dt`` of the input paired with the output (held input), counts s.
     peak_input : float
@@ -119,10 +120,15 @@ class StepMetrics:
 def step_metrics(t, y, reference, y0, u=None, band=0.02):
     """IAE, overshoot, settling time and control effort of a set-point step response.
 
+    IAE, overshoot and settling time are those of the control area's step metrics
+    (python-control's ``step_info`` conventions, ``fracpp.control.FeedbackLoop``'s step
+    response) applied to the step of ``y - y0`` towards ``reference - y0``; the effort is
+    added here.
+
     Parameters
     ----------
     t : array_like (N,)
-        Uniform times from the step (s).
+        Increasing times from the step (s).
     y : array_like (N,)
         Output.
     reference, y0 : float
@@ -145,29 +151,17 @@ def step_metrics(t, y, reference, y0, u=None, band=0.02):
         raise ValueError(f"reference - y0 must be finite and non-zero, got {step}")
     if not 0 < band < 1:
         raise ValueError(f"band must be in (0, 1), got {band}")
-    e = reference - y
-    iae = float(np.sum(0.5 * (np.abs(e[1:]) + np.abs(e[:-1])) * np.diff(t)))
-    beyond = -e * np.sign(step)
-    overshoot = float(max(0.0, np.max(beyond)) / abs(step) * 100.0)
-    tol = band * abs(step)
-    outside = np.flatnonzero(np.abs(e) > tol)
-    if outside.size == 0:
-        ts = float(t[0])
-    elif outside[-1] == t.size - 1:
-        ts = math.nan
-    else:
-        k = outside[-1]
-        a, b = abs(e[k]), abs(e[k + 1])
-        ts = float(t[k] + (a - tol) / (a - b) * (t[k + 1] - t[k]))
-    if u is None:
-        effort = peak = math.nan
-    else:
+    if u is not None:
         u = np.asarray(u, dtype=float)
         if u.shape != t.shape:
             raise ValueError(f"u must have the shape of t {t.shape}, got {u.shape}")
+    m = _core.step_metrics(t, y - float(y0), np.zeros(0) if u is None else u, step, band)
+    if u is None:
+        effort = peak = math.nan
+    else:
         effort = float(np.sum(np.abs(u[:-1]) * np.diff(t)))
-        peak = float(np.max(np.abs(u)))
-    return StepMetrics(iae, overshoot, ts, effort, peak)
+        peak = float(m.peak_control)
+    return StepMetrics(float(m.iae), float(m.overshoot), float(m.settling_time), effort, peak)
 
 
 # --- the integer-order baseline's models -----------------------------------------------------
@@ -391,7 +385,7 @@ class CondensedQp:
 class OsqpMpc:
     """The condensed QP of :class:`CondensedQp` solved by OSQP at every step, with a constant
     output disturbance estimate (offset-free): the benchmark's OSQP peer of
-    ``fracpp.control.Mpc``, and the study's stand-in controller where the latter is absent.
+    ``fracpp.control.Mpc`` (and a controller of the study's protocol for linear models).
 
     The model state is propagated open loop with the applied inputs; ``d = y - C x - D u_prev``
     (the input held until the measurement), as ``fracpp.control.Mpc`` does.
@@ -476,108 +470,6 @@ class OsqpMpc:
         self.x = qp.A @ self.x + qp.B @ u
         self.u_prev = u
         return u
-
-
-def _delayed_model(A, B, C, steps, D=None):
-    """``(A, B, C)`` with ``steps >= 1`` samples of input delay (a shift register of the inputs);
-    a feedthrough ``D`` of the undelayed model reads the register's oldest input."""
-    n, m = B.shape
-    N = n + steps * m
-    Ad = np.zeros((N, N))
-    Bd = np.zeros((N, m))
-    Ad[:n, :n] = A
-    oldest = slice(n + (steps - 1) * m, N)
-    Ad[:n, oldest] = B
-    for s in range(1, steps):
-        Ad[n + s * m:n + (s + 1) * m, n + (s - 1) * m:n + s * m] = np.eye(m)
-    Bd[n:n + m] = np.eye(m)
-    Cd = np.hstack([C, np.zeros((C.shape[0], steps * m))])
-    if D is not None:
-        Cd[:, oldest] = D
-    return Ad, Bd, Cd
-
-
-class _LinearModel:
-    """Numpy ``A, B, C, D, Ts, input_map`` of a linear discrete model (the stand-in's)."""
-
-    def __init__(self, A, B, C, Ts, description):
-        self.A, self.B, self.C = A, B, C
-        self.D = np.zeros((C.shape[0], B.shape[1]))
-        self.Ts = Ts
-        self.input_map = "linear"
-        self.description = description
-
-
-def _zoh(Ac, Bc, Ts):
-    from scipy.linalg import expm
-
-    n, m = Bc.shape
-    M = np.zeros((n + m, n + m))
-    M[:n, :n] = Ac
-    M[:n, n:] = Bc
-    E = expm(M * Ts)
-    return E[:n, :n], E[:n, n:]
-
-
-def _element_blocks(realizations):
-    """Block-diagonal ``(A, B, C, D)`` of a 2 x 2 matrix of SISO continuous realizations."""
-    from scipy.linalg import block_diag
-
-    A_blocks, Bs, Cs, D = [], [], [], np.zeros((2, 2))
-    for i in range(2):
-        for j in range(2):
-            a, b, c, d = realizations[i][j]
-            A_blocks.append(a)
-            bb = np.zeros((a.shape[0], 2))
-            bb[:, j] = np.ravel(b)
-            cc = np.zeros((2, a.shape[0]))
-            cc[i] = np.ravel(c)
-            Bs.append(bb)
-            Cs.append(cc)
-            D[i, j] = float(np.ravel(d)[0])
-    return block_diag(*A_blocks), np.vstack(Bs), np.hstack(Cs), D
-
-
-def _integer_prediction_model(fit, Ts=TS, loop_delay=1):
-    """Exact ZOH of the FOPDT matrix (delays rounded to whole samples) plus the loop's sample."""
-    real = []
-    lags = np.zeros((2, 2), dtype=int)
-    for i in range(2):
-        row = []
-        for j in range(2):
-            p = fit.params[i][j]
-            row.append((np.array([[-1.0 / p["T"]]]), np.array([[p["K"] / p["T"]]]), np.ones((1, 1)),
-                        np.zeros((1, 1))))
-            lags[i, j] = int(round(p["L"] / Ts))
-        real.append(row)
-    A, B, C, _ = _element_blocks(real)
-    Ad, Bd = _zoh(A, B, Ts)
-    # one common delay per input column (the smallest) in the register, the rest in the state
-    steps = loop_delay + int(lags.min())
-    Ad, Bd, Cd = _delayed_model(Ad, Bd, C, steps)
-    return _LinearModel(Ad, Bd, Cd, Ts, f"integer FOPDT ZOH, delay {steps} samples (stand-in)")
-
-
-def _oustaloup_prediction_model(elements=HEATING, Ts=TS, loop_delay=1, omega_b=1e-3,
-                                omega_h=50.0, order=5):
-    """Stand-in FO model: each ``s^alpha`` by Oustaloup (eq. 4.38), the rational elements by exact
-    ZOH, plus the loop's sample of delay."""
-    from ..approx import oustaloup
-
-    real = []
-    for i in range(2):
-        row = []
-        for j in range(2):
-            K, T, alpha = elements[i][j]
-            # K / (1 + T g) with g = (ag, bg, cg, dg) the Oustaloup model of s^alpha
-            ag, bg, cg, dg = oustaloup(alpha, omega_b, omega_h, order).to_ss()
-            h = 1.0 / (1.0 + T * dg.item())
-            row.append((ag - h * T * bg @ cg, h * bg, -K * T * h * cg, np.array([[K * h]])))
-        real.append(row)
-    A, B, C, D = _element_blocks(real)
-    Ad, Bd = _zoh(A, B, Ts)
-    Ad, Bd, Cd = _delayed_model(Ad, Bd, C, max(loop_delay, 1), D)
-    return _LinearModel(Ad, Bd, Cd, Ts, "Oustaloup ZOH of eq. 5.14 (stand-in)")
 
 
 # --- platforms -------------------------------------------------------------------------------
@@ -811,7 +703,8 @@ def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=1
             s = getattr(controller, "status", None)
             st.append(float(getattr(s, "solve_time", math.nan)) if s is not None else math.nan)
             if s is not None:
-                key = str(getattr(s, "status", ""))
+                code = getattr(s, "status", "")
+                key = str(getattr(code, "name", code))
                 statuses[key] = statuses.get(key, 0) + 1
     except Exception as exc:  # noqa: BLE001 - a fault mid-run: the data so far is the result
         error = exc
@@ -858,35 +751,27 @@ def study_controllers(Ts=TS, wy=(1.0, 0.5), wdu=1e-3, fo_horizons=(40, 10), int_
     The MPCs: ``W_y = diag(wy)``, move weight ``wdu`` (the dissertation gives only ``W_y``; a
     small move weight keeps the problem strictly convex while tracking dominates), ``|u| <= 255``,
     offset-free by the constant output disturbance estimate; ``mpc_options`` go to ``Mpc``.
-    Where ``fracpp.control.Mpc`` is absent, the MPCs are :class:`OsqpMpc` on linear stand-in models.
     """
-    from .. import control as fc
-
     bounds = dict(u_min=-U_LIMIT, u_max=U_LIMIT)
     fit = fit_integer_models(HEATING, dt=Ts)
-    real_mpc = hasattr(fc, "Mpc") and callable(getattr(fc, "switched_mpc_model", None))
-    if real_mpc:
-        cooling, heating = peltier_models(delay=Ts)
-        fo_model = fc.switched_mpc_model(cooling, heating, Ts, method="kernel")
-        integer = tf_matrix([[_element_tf(p["K"], p["T"], 1.0, p["L"] + Ts) for p in row]
-                             for row in fit.params])
-        int_model = fc.mpc_model(integer, Ts, method="integer")
-        make = lambda model, Np, Nu: fc.Mpc(model, Np, Nu, wy=wy, wdu=wdu, **bounds, **mpc_options)
-        kind = "fracpp.control.Mpc"
-    else:
-        fo_model = _oustaloup_prediction_model(HEATING, Ts)
-        int_model = _integer_prediction_model(fit, Ts)
-        make = lambda model, Np, Nu: OsqpMpc(model, Np, Nu, wy=wy, wdu=wdu, **bounds)
-        kind = "OSQP stand-in MPC"
+    cooling, heating = peltier_models(delay=Ts)
+    fo_model = switched_mpc_model(cooling, heating, Ts, method="kernel")
+    integer = tf_matrix([[_element_tf(p["K"], p["T"], 1.0, p["L"] + Ts) for p in row]
+                         for row in fit.params])
+    int_model = mpc_model(integer, Ts, method="integer")
+
+    def make(model, Np, Nu):
+        return Mpc(model, Np, Nu, wy=wy, wdu=wdu, **bounds, **mpc_options)
+
     ctrls = {"FO MPC": make(fo_model, *fo_horizons), "integer MPC": make(int_model, *int_horizons),
              "decentralized PI": decentralized_pi(Ts)}
     described = [("FO MPC", fo_model, fo_horizons), ("integer MPC", int_model, int_horizons)]
-    if extended and real_mpc:
-        oust_model = fc.switched_mpc_model(cooling, heating, Ts, method="oustaloup")
+    if extended:
+        oust_model = switched_mpc_model(cooling, heating, Ts, method="oustaloup")
         ctrls["FO MPC (Oustaloup)"] = make(oust_model, *fo_horizons)
         described.append(("FO MPC (Oustaloup)", oust_model, fo_horizons))
     for name, model, (Np, Nu) in described:
-        ctrls[name].description = (f"{kind}, Np {Np}, Nu {Nu}, W_y diag{tuple(wy)}, W_du {wdu:g}, "
+        ctrls[name].description = (f"fracpp.control.Mpc, Np {Np}, Nu {Nu}, W_y diag{tuple(wy)}, W_du {wdu:g}, "
                                    f"|u| <= {U_LIMIT:g}; model: {model.description} "
                                    f"({model.A.shape[0]} states)")
     ctrls["integer MPC"].fit = fit

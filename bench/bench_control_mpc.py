@@ -1,7 +1,7 @@
 """Benchmark: the MPC's solve time per step against OSQP, do-mpc (CasADi/IPOPT) and SciPy SLSQP.
 
-Run: ``.venv/bin/python bench/bench_control_mpc.py [--steps 120] [--budget 1e-3]`` (a few minutes:
-do-mpc and SLSQP take a large fraction of a second per step).
+Run: ``.venv/bin/python bench/bench_control_mpc.py [--steps 120] [--budget 1e-3] [--dompc-steps 2]``
+(a few minutes: do-mpc takes tens of seconds per step on the ~400-state kernel model).
 
 The problem of the issue's "Performance" section: 2 x 2, ``Np = 40``, ``Nu = 10`` (20 decision
 variables), input bounds ``[-255, 255]`` and rate bounds ``[-20, 20]`` counts per sample, on the
@@ -29,6 +29,7 @@ from __future__ import annotations
 import argparse
 import time
 import warnings
+from types import SimpleNamespace
 
 import numpy as np
 from scipy import sparse
@@ -297,7 +298,7 @@ def switched_case(steps, budget):
     model = fc.switched_mpc_model(cooling, heating, ms.TS, method="kernel")
     A, B, C, D = (np.asarray(getattr(model, k)) for k in "ABCD")
     m = 2
-    lin = ms.CondensedQp(type("Lin", (), dict(A=A, B=B, C=C, D=D, input_map="linear"))(), NP, NU, WY, 0.0, WDU)
+    lin = ms.CondensedQp(SimpleNamespace(A=A, B=B, C=C, D=D, input_map="linear"), NP, NU, WY, 0.0, WDU)
 
     def split(U):
         Um = U.reshape(NU, m)
@@ -309,7 +310,7 @@ def switched_case(steps, budget):
         du = U.reshape(NU, m) - np.vstack([u_prev, U.reshape(NU, m)[:-1]])
         return float(e @ lin.Wy_all @ e + WDU * np.sum(du**2))
 
-    heat = type("Heat", (), dict(A=A, B=B[:, m:], C=C, D=D[:, m:], input_map="linear"))()
+    heat = SimpleNamespace(A=A, B=B[:, m:], C=C, D=D[:, m:], input_map="linear")
     hqp = ms.CondensedQp(heat, NP, NU, WY, 0.0, WDU)
     osqp_heat = OsqpPeer(hqp, warm=True, u_max=0.0)
     peers = {"fracpp Mpc warm": FracppPeer(model, warm=True, time_budget=budget),
@@ -346,8 +347,9 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=120, help="closed-loop steps")
     p.add_argument("--budget", type=float, default=1e-3, help="fracpp Mpc's time budget per step (s)")
-    p.add_argument("--dompc-steps", type=int, default=20,
-                   help="closed-loop steps do-mpc solves (the first ones; it takes about a second each)")
+    p.add_argument("--dompc-steps", type=int, default=2,
+                   help="closed-loop steps do-mpc solves (the first ones: tens of seconds each on the "
+                        "kernel model's ~400 states)")
     args = p.parse_args(argv)
     linear_case(args.steps, args.budget, args.dompc_steps)
     switched_case(args.steps, args.budget)

@@ -256,9 +256,10 @@ def linear_case(steps, budget, dompc_steps):
              "fracpp Mpc cold": FracppPeer(model, warm=False, time_budget=budget)}
     peers.update({"OSQP warm": OsqpPeer(qp, warm=True), "OSQP cold (setup+solve)": OsqpPeer(qp, warm=False),
                   "SciPy SLSQP": SlsqpPeer(qp)})
-    t0 = time.perf_counter()
-    peers["do-mpc (IPOPT)"] = DoMpcPeer(model)
-    print(f"   do-mpc setup {time.perf_counter() - t0:.2f} s")
+    if dompc_steps > 0:
+        t0 = time.perf_counter()
+        peers["do-mpc (IPOPT)"] = DoMpcPeer(model)
+        print(f"   do-mpc setup {time.perf_counter() - t0:.2f} s")
     driver = "fracpp Mpc warm"
     times = {k: [] for k in peers}
     costs = {k: [] for k in peers}

@@ -234,13 +234,13 @@ def _stats(times):
 
 
 def _table(peers, times, costs, ref_name):
-    print(f"   {'solver':<30}{'median ms':>10}{'p95 ms':>9}{'worst ms':>10}"
+    print(f"   {'solver':<30}{'median ms':>11}{'p95 ms':>11}{'worst ms':>11}"
           f"{'cost rel. best: median':>24}{'max':>10}")
     for name in peers:
         med, p95, mx = _stats(times[name])
         c = np.asarray(costs[name])
         failed = int(np.count_nonzero(~np.isfinite(c)))
-        print(f"   {name:<30}{med:>10.3f}{p95:>9.3f}{mx:>10.3f}{np.nanmedian(c):>24.1e}{np.nanmax(c):>10.1e}"
+        print(f"   {name:<30}{med:>11.3f}{p95:>11.3f}{mx:>11.3f}{np.nanmedian(c):>24.1e}{np.nanmax(c):>10.1e}"
               + (f"  ({failed} steps without a solution)" if failed else ""))
     ref = np.median(np.asarray(times[ref_name]))
     print(f"   ratios of median solve time to {ref_name}: "

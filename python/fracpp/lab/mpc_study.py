@@ -836,8 +836,9 @@ class MpcStudy:
 
 
 def _file_stem(name):
-    """A controller's name as a file name stem ("FO MPC" -> "fo_mpc")."""
-    return _slug(name.lower().replace(" ", "_"))
+    """A controller's name as a file name stem ("FO MPC (Oustaloup)" -> "fo_mpc_oustaloup")."""
+    words = "".join(c if c.isalnum() else " " for c in str(name).lower()).split()
+    return _slug("_".join(words))
 
 
 def _plot_runs(runs, folder, mode):

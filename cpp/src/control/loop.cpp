@@ -630,6 +630,31 @@ LoopResponse FeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>
   // are delay-free transforms shifted exactly by n Ld, so the kinks of the response at t = n Ld,
   // which a Fourier-series inversion would smear, are placed exactly; the remainder is K orders
   // of L0's roll-off smoother there.
+  // Adds sign x (the inverse transform of X(s) / s)(t - shift) for t > shift into f, its error
+  // estimate into err (de Hoog on Re s > 0); at t == shift the initial value X(infinity).
+  auto add_shifted = [&](const auto& X, double shift, double sign, Eigen::VectorXd* f, Eigen::VectorXd* err) {
+    std::vector<double> shifted;
+    std::vector<Eigen::Index> idx;
+    for (Eigen::Index i = 0; i < t.size(); ++i) {
+      if (t(i) > shift) {
+        shifted.push_back(t(i) - shift);
+        idx.push_back(i);
+      } else if (t(i) == shift) {
+        (*f)(i) += sign * X(cd(1e12, 0.0)).real();
+      }
+    }
+    if (shifted.empty()) return;
+    InverseLaplaceOptions opt;
+    opt.nodes = nodes;
+    opt.tol = tol;
+    const Eigen::Map<const Eigen::VectorXd> ts(shifted.data(), static_cast<Eigen::Index>(shifted.size()));
+    const InverseLaplaceResult res =
+        invert_laplace([&](cd s) { return X(s) / s; }, ts, InverseLaplaceMethod::dehoog, {}, opt);
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      (*f)(idx[k]) += sign * res.f(static_cast<Eigen::Index>(k));
+      (*err)(idx[k]) += res.error_estimate(static_cast<Eigen::Index>(k));
+    }
+  };
   const int pieces = delay_ > 0.0 ? 4 : 0;
   auto invert = [&](Numerator n0, double tau, double sign, Eigen::VectorXd* f,
                     Eigen::VectorXd* err) {
@@ -645,28 +670,7 @@ LoopResponse FeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>
         for (int k = 0; k < n; ++k) v *= lz;
         return remainder ? v / (1.0 + lz * std::exp(-delay_ * s)) : v;
       };
-      std::vector<double> shifted;
-      std::vector<Eigen::Index> idx;
-      for (Eigen::Index i = 0; i < t.size(); ++i) {
-        if (t(i) > shift) {
-          shifted.push_back(t(i) - shift);
-          idx.push_back(i);
-        } else if (t(i) == shift) {
-          (*f)(i) += sgn * x0(cd(1e12, 0.0)).real();
-        }
-      }
-      if (shifted.empty()) continue;
-      InverseLaplaceOptions opt;
-      opt.nodes = nodes;
-      opt.abscissa = 0.0;
-      opt.tol = tol;
-      const Eigen::Map<const Eigen::VectorXd> ts(shifted.data(), static_cast<Eigen::Index>(shifted.size()));
-      const InverseLaplaceResult res =
-          invert_laplace([&](cd s) { return x0(s) / s; }, ts, InverseLaplaceMethod::dehoog, {}, opt);
-      for (std::size_t k = 0; k < idx.size(); ++k) {
-        (*f)(idx[k]) += sgn * res.f(static_cast<Eigen::Index>(k));
-        (*err)(idx[k]) += res.error_estimate(static_cast<Eigen::Index>(k));
-      }
+      add_shifted(x0, shift, sgn, f, err);
     }
   };
   // With a stable delay-free loop S0 = 1 / (1 + L0), T0 = L0 S0 and Y = T0 (1 - e^{-Ld s}), the
@@ -709,28 +713,7 @@ LoopResponse FeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>
         }
         return (j % 2 ? -1.0 : 1.0) * num * s0 * sum;
       };
-      const double shift = tau + j * delay_;
-      std::vector<double> shifted;
-      std::vector<Eigen::Index> idx;
-      for (Eigen::Index i = 0; i < t.size(); ++i) {
-        if (t(i) > shift) {
-          shifted.push_back(t(i) - shift);
-          idx.push_back(i);
-        } else if (t(i) == shift) {
-          (*f)(i) += sign * piece(cd(1e12, 0.0)).real();
-        }
-      }
-      if (shifted.empty()) continue;
-      InverseLaplaceOptions opt;
-      opt.nodes = nodes;
-      opt.tol = tol;
-      const Eigen::Map<const Eigen::VectorXd> ts(shifted.data(), static_cast<Eigen::Index>(shifted.size()));
-      const InverseLaplaceResult res =
-          invert_laplace([&](cd s) { return piece(s) / s; }, ts, InverseLaplaceMethod::dehoog, {}, opt);
-      for (std::size_t k = 0; k < idx.size(); ++k) {
-        (*f)(idx[k]) += sign * res.f(static_cast<Eigen::Index>(k));
-        (*err)(idx[k]) += res.error_estimate(static_cast<Eigen::Index>(k));
-      }
+      add_shifted(piece, tau + j * delay_, sign, f, err);
     }
     std::vector<double> shifted;
     std::vector<Eigen::Index> idx;

@@ -13,19 +13,7 @@
 #include "fracpp/approx/discrete.hpp"
 #include "fracpp/approx/filter.hpp"
 
-// Counts heap allocations so the real-time tests can assert that process() allocates nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {  // std::stable_sort's buffer
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"
 
 namespace {
 using fracpp::CfeRule;
@@ -315,13 +303,13 @@ TEST(SosFilter, ProcessAllocatesNothing) {
   fracpp::SosFilter f(fracpp::tustin_sos(fracpp::oustaloup(0.5, 0.1, 100.0, 3), 0.001));
   fracpp::FirFilter fir(fracpp::gl_fir(0.5, 0.001, 256).num());
   Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(1000, 0.0, 1.0), y(1000);
-  const long before = g_allocations.load();
+  const long long before = fracpp_test::allocations();
   double acc = 0.0;
   for (int k = 0; k < 1000; ++k) acc += f.process(x(k)) + fir.process(x(k));
   f.process(x, y);
   fir.process(x, y);
   f.reset();
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(fracpp_test::allocations() - before, 0);
   EXPECT_TRUE(std::isfinite(acc));
 }
 

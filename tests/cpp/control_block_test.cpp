@@ -10,19 +10,7 @@
 #include "fracpp/control/fopid_block.hpp"
 #include "fracpp/control/simulate.hpp"
 
-// Counts heap allocations so the test can assert that update() allocates nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"
 
 namespace {
 using namespace fracpp::control;
@@ -212,14 +200,14 @@ TEST(FoPidBlock, UpdateNeverAllocates) {
       o.rate_limit = 50.0;
       o.antiwindup = tf == 0.0 ? AntiWindup::back_calculation : AntiWindup::conditional;
       FoPidBlock block(fopid(2.0, 1.0, 0.7, 0.1, 0.6, tf), o);
-      const long before = g_allocations.load();
+      const long long before = fracpp_test::allocations();
       for (int k = 0; k < 2000; ++k) {
         if (k == 500) block.set_manual(0.3);
         if (k == 900) block.set_auto();
         block.update(std::sin(0.01 * k), 0.2 * std::cos(0.03 * k));
       }
       block.reset();
-      EXPECT_EQ(g_allocations.load() - before, 0) << to_string(real) << " Tf " << tf;
+      EXPECT_EQ(fracpp_test::allocations() - before, 0) << to_string(real) << " Tf " << tf;
     }
   }
 }

@@ -17,21 +17,7 @@
 #include "fracpp/mimo/decoupler_filter.hpp"
 #include "fracpp/special/mittag_leffler.hpp"
 
-// Every operator new in this test program is counted, so that a test can show that update()
-// performs none (std::vector, std::string and the Eigen objects the blocks could use all go through
-// it or through malloc in code that update() does not call).
-namespace {
-std::atomic<long long> g_allocations{0};
-}  // namespace
-
-// noinline: GCC would otherwise pair the inlined malloc/free with new/delete expressions and warn.
-__attribute__((noinline)) void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"
 
 namespace {
 
@@ -414,7 +400,7 @@ TEST(DecouplerFilter, UpdateDoesNotAllocate) {
   DecouplerFilter ser = DecouplerFilter::series(simplified(kEx2), 0.07);
   ElementFilter e(ser.direct_element(0, 1));
   double r[2] = {1.0, -0.5}, u[2];
-  const long long before = g_allocations.load();
+  const long long before = fracpp_test::allocations();
   for (int n = 0; n < 5000; ++n) {
     r[1] = n % 700 < 350 ? -0.8 : 0.4;
     inv.update(r, u);
@@ -422,7 +408,7 @@ TEST(DecouplerFilter, UpdateDoesNotAllocate) {
     e.update(r[1]);
     (void)e.free_response();
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(fracpp_test::allocations(), before);
   EXPECT_GT(inv.status().saturated_samples, 0);
 }
 

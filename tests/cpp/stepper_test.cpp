@@ -13,23 +13,7 @@
 #include "fracpp/solvers/soe.hpp"
 #include "fracpp/solvers/stepper.hpp"
 
-// Allocation counter: every operator new and every malloc (Eigen allocates with malloc) while
-// g_count_allocations is set. glibc's __libc_malloc lets the test interpose malloc.
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void __libc_free(void* p);
-static bool g_count_allocations = false;
-static long g_allocations = 0;
-extern "C" void* malloc(std::size_t size) noexcept {
-  if (g_count_allocations) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* operator new(std::size_t size) {
-  if (g_count_allocations) ++g_allocations;
-  if (void* p = __libc_malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+#include "allocation_counter.hpp"
 
 namespace {
 
@@ -324,25 +308,21 @@ void expect_no_allocation_per_step(FractionalStepper& s) {
   Eigen::VectorXd u = Eigen::VectorXd::Constant(s.model().n_inputs(), 0.7);
   Eigen::VectorXd y(s.model().n_outputs());
   for (int k = 0; k < 50; ++k) s.step(u, y);  // past the window, into the history
-  g_allocations = 0;
-  g_count_allocations = true;
+  const long long before = fracpp_test::allocations();
   for (int k = 0; k < 2000; ++k) {
     u(0) = std::sin(0.01 * k);
     s.step(u, y);
   }
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(fracpp_test::allocations() - before, 0);
 }
 
 TEST(BoundedStepper, DoesNotAllocatePerStep) {
   {
     // The counter itself works.
-    g_allocations = 0;
-    g_count_allocations = true;
+    const long long before = fracpp_test::allocations();
     Eigen::VectorXd v(100);
-    g_count_allocations = false;
     v.setZero();
-    EXPECT_GE(g_allocations, 1);
+    EXPECT_GE(fracpp_test::allocations() - before, 1);
   }
   Eigen::MatrixXd a = -Eigen::MatrixXd::Identity(4, 4) + 0.1 * Eigen::MatrixXd::Ones(4, 4);
   auto model = std::make_shared<LinearFodeModel>(a, Eigen::MatrixXd::Ones(4, 1), Eigen::MatrixXd::Ones(1, 4),

@@ -7,6 +7,7 @@
 
 #include "bind.hpp"
 #include "fracpp/control/mpc.hpp"
+#include "fracpp/control/qp.hpp"
 
 namespace py = pybind11;
 
@@ -32,6 +33,13 @@ control::MpcBoundSolver parse_bound_solver(const std::string& s) {
   throw std::invalid_argument("bound_solver must be 'lbfgs' or 'ccsaq', got '" + s + "'");
 }
 
+control::MpcSolver parse_solver(const std::string& s) {
+  if (s == "auto") return control::MpcSolver::automatic;
+  if (s == "active_set") return control::MpcSolver::active_set;
+  if (s == "nlopt") return control::MpcSolver::nlopt;
+  throw std::invalid_argument("solver must be 'auto', 'active_set' or 'nlopt', got '" + s + "'");
+}
+
 }  // namespace
 
 void bind_control_mpc(py::module_& m) {
@@ -45,6 +53,39 @@ void bind_control_mpc(py::module_& m) {
       .value("fallback", MpcSolveStatus::fallback)
       .value("not_solved", MpcSolveStatus::not_solved);
 
+  py::enum_<DenseQpStatus>(m, "DenseQpStatus", "Outcome of a dense QP solve (Goldfarb-Idnani).")
+      .value("optimal", DenseQpStatus::optimal)
+      .value("infeasible", DenseQpStatus::infeasible)
+      .value("iteration_limit", DenseQpStatus::iteration_limit)
+      .value("time_limit", DenseQpStatus::time_limit)
+      .value("not_solved", DenseQpStatus::not_solved);
+
+  py::class_<DenseQpResult>(m, "DenseQpResult", "Result of dense_qp_solve.")
+      .def_readonly("success", &DenseQpResult::success)
+      .def_readonly("status", &DenseQpResult::status)
+      .def_readonly("iterations", &DenseQpResult::iterations)
+      .def_readonly("objective", &DenseQpResult::objective)
+      .def_readonly("x", &DenseQpResult::x)
+      .def_readonly("multipliers", &DenseQpResult::multipliers)
+      .def_readonly("bound_multipliers", &DenseQpResult::bound_multipliers)
+      .def_readonly("active", &DenseQpResult::active)
+      .def_property_readonly("message", [](const DenseQpResult& r) { return std::string(r.message); });
+
+  m.def(
+      "dense_qp_solve",
+      [](const Eigen::MatrixXd& H, const Eigen::VectorXd& f, const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+         const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, int max_iterations) {
+        DenseQpOptions o;
+        o.max_iterations = max_iterations;
+        const Eigen::MatrixXd Am = A.size() == 0 ? Eigen::MatrixXd(0, H.cols()) : A;
+        DenseQp qp(H, Am, o);
+        return qp.solve(f, b, lb, ub);
+      },
+      py::arg("H"), py::arg("f"), py::arg("A"), py::arg("b"), py::arg("lb") = Eigen::VectorXd(),
+      py::arg("ub") = Eigen::VectorXd(), py::arg("max_iterations") = 1000,
+      "min 1/2 x'Hx + f'x s.t. A x <= b, lb <= x <= ub by control::DenseQp (Goldfarb-Idnani 1983); "
+      "A may be empty (0 rows), lb/ub empty = none.");
+
   py::class_<MpcStatus>(m, "MpcStatus", "Status of the last Mpc step.")
       .def_readonly("success", &MpcStatus::success)
       .def_readonly("status", &MpcStatus::status)
@@ -54,6 +95,7 @@ void bind_control_mpc(py::module_& m) {
       .def_readonly("output_violation", &MpcStatus::output_violation)
       .def_readonly("solve_time", &MpcStatus::solve_time)
       .def_readonly("nlopt_result", &MpcStatus::nlopt_result)
+      .def_readonly("active_set", &MpcStatus::active_set)
       .def_property_readonly("message", [](const MpcStatus& s) { return std::string(s.message); })
       .def("__repr__", [](const MpcStatus& s) {
         return "MpcStatus(success=" + std::string(s.success ? "True" : "False") +
@@ -69,7 +111,8 @@ void bind_control_mpc(py::module_& m) {
                        const Eigen::VectorXd& u_target, const Eigen::VectorXd& u_min, const Eigen::VectorXd& u_max,
                        const Eigen::VectorXd& du_min, const Eigen::VectorXd& du_max, const Eigen::VectorXd& y_min,
                        const Eigen::VectorXd& y_max, double slack_weight, const std::string& disturbance,
-                       const std::string& bound_solver, double time_budget, int max_iterations, double tolerance) {
+                       const std::string& bound_solver, double time_budget, int max_iterations, double tolerance,
+                       const std::string& solver) {
              MpcModel model;
              model.A = A;
              model.B = B;
@@ -96,6 +139,7 @@ void bind_control_mpc(py::module_& m) {
              o.time_budget = time_budget;
              o.max_iterations = max_iterations;
              o.tolerance = tolerance;
+             o.solver = parse_solver(solver);
              return new Mpc(model, o);
            }),
            py::arg("A"), py::arg("B"), py::arg("C"), py::arg("D"), py::arg("Ts"), py::arg("input_map") = "linear",
@@ -105,7 +149,7 @@ void bind_control_mpc(py::module_& m) {
            py::arg("du_min") = Eigen::VectorXd(), py::arg("du_max") = Eigen::VectorXd(),
            py::arg("y_min") = Eigen::VectorXd(), py::arg("y_max") = Eigen::VectorXd(), py::arg("slack_weight") = 1e4,
            py::arg("disturbance") = "constant_output", py::arg("bound_solver") = "lbfgs", py::arg("time_budget") = inf,
-           py::arg("max_iterations") = 2000, py::arg("tolerance") = 1e-12)
+           py::arg("max_iterations") = 2000, py::arg("tolerance") = 1e-12, py::arg("solver") = "auto")
       .def(
           "step",
           [](Mpc& c, const Eigen::Ref<const Eigen::VectorXd>& y, const Eigen::Ref<const Eigen::MatrixXd>& r) {

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AntiWindup', 'BlockRealization', 'COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'CostResponse', 'DecentralizedDesign', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DiscreteTf', 'ElementFilter', 'FeedbackLoop', 'FirFilter', 'FirstSheetRoots', 'FoPid', 'FoPidBlock', 'FoPidBlockOptions', 'FoPidBlockStatus', 'FoPidForm', 'FoRoots', 'FodeResult', 'Fopdt', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'FrequencySpecs', 'IntegerFopdt', 'InvariantPhaseMarginDesign', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'LoopCost', 'LoopResponse', 'LoopSignal', 'LoopSimulation', 'LoopStability', 'LoopTransfer', 'MimoFeedbackLoop', 'MimoLoopResponse', 'Mpc', 'MpcModel', 'MpcSolveStatus', 'MpcStatus', 'MultitermResult', 'NonlinearGains', 'OptimalTuning', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeakGain', 'PeltierClient', 'PeltierCrcError', 'PeltierDiagnostics', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizationReport', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'RuleTuning', 'SosFilter', 'SpecCheck', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'StepMetrics', 'TfMatrix', 'TimeResponse', 'TuningResult', 'Zpk', 'aic', 'amigo', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'cost_time_grid', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'encode_frame', 'evaluate_loop_cost', 'evaluate_specs', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fmigo', 'fopdt', 'fopdt_from_fotf', 'fopdt_from_points', 'fopdt_response', 'fopid', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'integer_fopdt', 'invariant_phase_margin_design', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'mpc_model_from_fode', 'mpc_model_from_fotf', 'mpc_model_from_state_space', 'mpc_model_from_tf_matrix', 'mpc_model_switched', 'nlopt_version', 'optimize_fopid', 'order_indices', 'oustaloup', 'parameter_names', 'pd_power', 'physical_violation', 'pi_power', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simc', 'simplified_decoupler', 'simulate_loop', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_metrics', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tune_decentralized', 'tune_fopi', 'tune_fopi_from_relay', 'tune_fopid', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
+__all__: list[str] = ['AntiWindup', 'BlockRealization', 'COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'CostResponse', 'DecentralizedDesign', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DenseQpResult', 'DenseQpStatus', 'DiscreteTf', 'ElementFilter', 'FeedbackLoop', 'FirFilter', 'FirstSheetRoots', 'FoPid', 'FoPidBlock', 'FoPidBlockOptions', 'FoPidBlockStatus', 'FoPidForm', 'FoRoots', 'FodeResult', 'Fopdt', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'FrequencySpecs', 'IntegerFopdt', 'InvariantPhaseMarginDesign', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'LoopCost', 'LoopResponse', 'LoopSignal', 'LoopSimulation', 'LoopStability', 'LoopTransfer', 'MimoFeedbackLoop', 'MimoLoopResponse', 'Mpc', 'MpcModel', 'MpcSolveStatus', 'MpcStatus', 'MultitermResult', 'NonlinearGains', 'OptimalTuning', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeakGain', 'PeltierClient', 'PeltierCrcError', 'PeltierDiagnostics', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizationReport', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'RuleTuning', 'SosFilter', 'SpecCheck', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'StepMetrics', 'TfMatrix', 'TimeResponse', 'TuningResult', 'Zpk', 'aic', 'amigo', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'cost_time_grid', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'dense_qp_solve', 'encode_frame', 'evaluate_loop_cost', 'evaluate_specs', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fmigo', 'fopdt', 'fopdt_from_fotf', 'fopdt_from_points', 'fopdt_response', 'fopid', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'integer_fopdt', 'invariant_phase_margin_design', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'mpc_model_from_fode', 'mpc_model_from_fotf', 'mpc_model_from_state_space', 'mpc_model_from_tf_matrix', 'mpc_model_switched', 'nlopt_version', 'optimize_fopid', 'order_indices', 'oustaloup', 'parameter_names', 'pd_power', 'physical_violation', 'pi_power', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simc', 'simplified_decoupler', 'simulate_loop', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_metrics', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tune_decentralized', 'tune_fopi', 'tune_fopi_from_relay', 'tune_fopid', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
 class PeltierError(RuntimeError):
     """
     Base of the Peltier host errors (link, protocol, device).
@@ -2764,11 +2764,101 @@ class MpcSolveStatus:
     @property
     def value(self) -> int:
         ...
+class DenseQpStatus:
+    """
+    Outcome of a dense QP solve (Goldfarb-Idnani).
+    
+    Members:
+    
+      optimal
+    
+      infeasible
+    
+      iteration_limit
+    
+      time_limit
+    
+      not_solved
+    """
+    __members__: typing.ClassVar[dict[str, DenseQpStatus]]
+    infeasible: typing.ClassVar[DenseQpStatus]
+    iteration_limit: typing.ClassVar[DenseQpStatus]
+    not_solved: typing.ClassVar[DenseQpStatus]
+    optimal: typing.ClassVar[DenseQpStatus]
+    time_limit: typing.ClassVar[DenseQpStatus]
+    @typing.overload
+    def __eq__(self, other: DenseQpStatus) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: DenseQpStatus) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class DenseQpResult:
+    """
+    Result of dense_qp_solve.
+    """
+    @property
+    def active(self) -> list[int]:
+        ...
+    @property
+    def bound_multipliers(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def multipliers(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def objective(self) -> float:
+        ...
+    @property
+    def status(self) -> DenseQpStatus:
+        ...
+    @property
+    def success(self) -> bool:
+        ...
+    @property
+    def x(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
 class MpcStatus:
     """
     Status of the last Mpc step.
     """
     def __repr__(self) -> str:
+        ...
+    @property
+    def active_set(self) -> bool:
         ...
     @property
     def constraint_violation(self) -> float:
@@ -2801,7 +2891,7 @@ class Mpc:
     """
     Model predictive controller (private; use fracpp.control.Mpc).
     """
-    def __init__(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], D: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], Ts: typing.SupportsFloat | typing.SupportsIndex, input_map: str = 'linear', Np: typing.SupportsInt | typing.SupportsIndex = 10, Nu: typing.SupportsInt | typing.SupportsIndex = 2, wy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., wu: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., wdu: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u_target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., du_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., du_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., y_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., y_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., slack_weight: typing.SupportsFloat | typing.SupportsIndex = 10000.0, disturbance: str = 'constant_output', bound_solver: str = 'lbfgs', time_budget: typing.SupportsFloat | typing.SupportsIndex = ..., max_iterations: typing.SupportsInt | typing.SupportsIndex = 2000, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-12) -> None:
+    def __init__(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], D: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], Ts: typing.SupportsFloat | typing.SupportsIndex, input_map: str = 'linear', Np: typing.SupportsInt | typing.SupportsIndex = 10, Nu: typing.SupportsInt | typing.SupportsIndex = 2, wy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., wu: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., wdu: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u_target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., du_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., du_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., y_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., y_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., slack_weight: typing.SupportsFloat | typing.SupportsIndex = 10000.0, disturbance: str = 'constant_output', bound_solver: str = 'lbfgs', time_budget: typing.SupportsFloat | typing.SupportsIndex = ..., max_iterations: typing.SupportsInt | typing.SupportsIndex = 2000, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-12, solver: str = 'auto') -> None:
         ...
     def planned_inputs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
@@ -2887,6 +2977,10 @@ def decoupler(sys: TfMatrix, method: str = 'simplified', target: typing.Any = No
 def default_times(final_time: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
     1001 points from 0 to final_time.
+    """
+def dense_qp_solve(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], lb: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., ub: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., max_iterations: typing.SupportsInt | typing.SupportsIndex = 1000) -> DenseQpResult:
+    """
+    min 1/2 x'Hx + f'x s.t. A x <= b, lb <= x <= ub by control::DenseQp (Goldfarb-Idnani 1983); A may be empty (0 rows), lb/ub empty = none.
     """
 def encode_frame(type: typing.SupportsInt | typing.SupportsIndex, seq: typing.SupportsInt | typing.SupportsIndex, payload: bytes = b'', version: typing.SupportsInt | typing.SupportsIndex = 1) -> bytes:
     """

@@ -134,14 +134,16 @@ MpcOptions bounded_options(Eigen::Index m) {
 TEST(Mpc, StepAllocatesNothingOutsideNloptAndKeepsTheHardConstraints) {
   std::mt19937 gen(3);
   const MpcModel p = random_model(gen, 30, 2, 2);
-  for (int variant = 0; variant < 3; ++variant) {
-    const bool rate = variant > 0;
+  for (int variant = 0; variant < 6; ++variant) {
+    const bool rate = variant % 3 > 0;
+    const bool qp = variant >= 3;  // the active-set QP, otherwise NLopt
     MpcOptions o = bounded_options(2);
     if (!rate) o.du_min = o.du_max = VectorXd();
-    if (variant == 2) o.y_max = VectorXd::Constant(2, 2.0);  // soft output bounds
+    if (variant % 3 == 2) o.y_max = VectorXd::Constant(2, 2.0);  // soft output bounds
+    o.solver = qp ? MpcSolver::active_set : MpcSolver::nlopt;
     Mpc mpc(p, o);
     VectorXd x = VectorXd::Zero(30), xn(30), u_last = VectorXd::Zero(2), y(2), r(2);
-    int nlopt_calls = 0;
+    int nlopt_calls = 0, qp_calls = 0;
     const long before = g_allocations.load();
     for (int k = 0; k < 200; ++k) {
       y.noalias() = p.C * x;
@@ -152,6 +154,7 @@ TEST(Mpc, StepAllocatesNothingOutsideNloptAndKeepsTheHardConstraints) {
       xn.noalias() += p.B * u;
       x.swap(xn);
       if (mpc.status().nlopt_result != 0) ++nlopt_calls;
+      if (mpc.status().active_set) ++qp_calls;
       ASSERT_TRUE(u.allFinite());
       EXPECT_LE((u.array().abs() - 1.0).maxCoeff(), 1e-12);
       if (rate) {
@@ -160,7 +163,8 @@ TEST(Mpc, StepAllocatesNothingOutsideNloptAndKeepsTheHardConstraints) {
       u_last = u;
     }
     EXPECT_EQ(g_allocations.load() - before, 0) << "variant " << variant;
-    EXPECT_GT(nlopt_calls, 100) << "variant " << variant;
+    EXPECT_GT(qp ? qp_calls : nlopt_calls, 100) << "variant " << variant;
+    EXPECT_EQ(qp ? nlopt_calls : qp_calls, 0) << "variant " << variant;
   }
 }
 
@@ -291,4 +295,15 @@ TEST(Mpc, BadInputNamesTheParameter) {
   EXPECT_THROW(mpc.step(VectorXd::Zero(2), MatrixXd::Zero(2, 3)), std::invalid_argument);
 }
 
+}  // namespace
+
+namespace {
+TEST(Mpc, ActiveSetNeedsTheLinearInputMap) {
+  std::mt19937 gen(2);
+  MpcModel p = random_model(gen, 4, 4, 2);  // 4 model inputs: 2 controller inputs, split by sign
+  p.input_map = MpcInputMap::split_sign;
+  MpcOptions o;
+  o.solver = MpcSolver::active_set;
+  expect_invalid(p, o, "solver");
+}
 }  // namespace

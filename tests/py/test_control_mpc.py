@@ -143,7 +143,8 @@ def mpc_for(model, Np, Nu, wy, wu, wdu, b, **kw):
                du_max=b["du_max"], y_min=b["y_min"], y_max=b["y_max"], **kw)
 
 
-def test_random_instances_match_osqp_optimum():
+@pytest.mark.parametrize("solver", ["active_set", "nlopt"])
+def test_random_instances_match_osqp_optimum(solver):
     """1000 seeded instances with active input bounds and (70 %) rate bounds."""
     rng = np.random.default_rng(2026)
     rho = 1e4
@@ -151,7 +152,7 @@ def test_random_instances_match_osqp_optimum():
     for trial in range(1000):
         model, Np, Nu, wy, wu, wdu, x0, u0, r, b = random_instance(rng)
         inst = Instance(model, Np, Nu, wy, wu, wdu, x0, u0, r, b)
-        mpc = mpc_for(model, Np, Nu, wy, wu, wdu, b, slack_weight=rho)
+        mpc = mpc_for(model, Np, Nu, wy, wu, wdu, b, slack_weight=rho, solver=solver)
         mpc.reset(x0, u0)
         t0 = time.perf_counter()
         mpc.step(model.C @ x0, r)
@@ -169,17 +170,19 @@ def test_random_instances_match_osqp_optimum():
           f"mean MPC step {1e3 * t_mpc / 1000:.3f} ms")
 
 
-def test_soft_output_bounds_against_osqp():
-    """Soft output bounds (squared per-sample slacks, rho = 100) on 150 seeded instances: the hard
+@pytest.mark.parametrize("solver, rho", [("active_set", 100.0), ("active_set", 1e3), ("nlopt", 100.0)])
+def test_soft_output_bounds_against_osqp(solver, rho):
+    """Soft output bounds (squared per-sample slacks) on 150 seeded instances: the hard
     constraints always hold and the plan is never better than OSQP's optimum (a check of both
-    sides); the optimum is reached to 1e-6 in at least 95 % of the instances (measured: NLopt's
-    quasi-Newton methods miss it on about 1 % of them, see the closing note)."""
+    sides); the exact active-set QP (slack variables) reaches the optimum to 1e-6 on every
+    instance, NLopt in at least 95 % of them at rho = 100 (measured: its quasi-Newton methods miss
+    it on about 1 %, see the closing note)."""
     rng = np.random.default_rng(77)
-    rho, reached, total = 100.0, 0, 0
+    reached, total = 0, 0
     for trial in range(150):
         model, Np, Nu, wy, wu, wdu, x0, u0, r, b = random_instance(rng, soft=True)
         inst = Instance(model, Np, Nu, wy, wu, wdu, x0, u0, r, b)
-        mpc = mpc_for(model, Np, Nu, wy, wu, wdu, b, slack_weight=rho)
+        mpc = mpc_for(model, Np, Nu, wy, wu, wdu, b, slack_weight=rho, solver=solver)
         mpc.reset(x0, u0)
         mpc.step(model.C @ x0, r)
         z = mpc.planned_inputs()[:, :Nu].T.ravel()
@@ -189,8 +192,66 @@ def test_soft_output_bounds_against_osqp():
         assert mpc.status.output_violation == pytest.approx(inst.eps(z).max(), rel=1e-9, abs=1e-12)
         total += 1
         reached += J <= J_ref + 1e-6 * abs(J_ref)
-    print(f"soft output bounds: optimum reached in {reached}/{total}")
-    assert reached >= 0.95 * total
+    print(f"soft output bounds ({solver}, rho {rho:g}): optimum reached in {reached}/{total}")
+    assert reached >= (total if solver == "active_set" else 0.95 * total)
+
+
+def _osqp_solve(H, f, A, b, lb, ub):
+    """OSQP on min 1/2 x'Hx + f'x, A x <= b, lb <= x <= ub (tight tolerances, polished)."""
+    n = H.shape[0]
+    M = np.vstack([A, np.eye(n)])
+    prob = osqp.OSQP()
+    prob.setup(sparse.csc_matrix(np.triu(H)), f, sparse.csc_matrix(M), np.concatenate([np.full(len(b), -np.inf), lb]),
+               np.concatenate([b, ub]), eps_abs=1e-11, eps_rel=1e-11, eps_prim_inf=1e-9, polishing=True,
+               verbose=False, max_iter=400000)
+    return prob.solve(raise_error=False)
+
+
+def test_dense_qp_matches_osqp_on_random_and_degenerate_qps():
+    """fracpp._core.dense_qp_solve (Goldfarb-Idnani) against OSQP: random strictly convex QPs with
+    rows through one point and dependent rows (degenerate), bounds; the optimal objective to 1e-7
+    and the KKT residuals of the returned multipliers to 1e-9."""
+    rng = np.random.default_rng(13)
+    for trial in range(200):
+        n, m = int(rng.integers(2, 15)), int(rng.integers(0, 30))
+        M = rng.standard_normal((n, n))
+        H = M @ M.T + 0.1 * np.eye(n)
+        f = 10 * rng.standard_normal(n)
+        x0 = rng.standard_normal(n)
+        A = rng.standard_normal((m, n))
+        if trial % 2 and m >= 4:  # dependent rows, all through x0
+            A[1] = A[0]
+            A[3] = A[0] + 2 * A[2]
+        b = A @ x0 + np.where(rng.random(m) < 0.5, 0.0, rng.random(m))
+        lb = np.where(rng.random(n) < 0.3, x0 - rng.random(n), -np.inf)
+        ub = np.where(rng.random(n) < 0.3, x0 + rng.random(n) * (trial % 2), np.inf)
+        r = fracpp._core.dense_qp_solve(H, f, A.reshape(m, n), b, lb, ub)
+        ref = _osqp_solve(H, f, A, b, lb, ub)
+        assert r.success, (trial, r.message)
+        assert ref.info.status == "solved", trial
+        J_ref = 0.5 * ref.x @ H @ ref.x + f @ ref.x
+        assert r.objective == pytest.approx(J_ref, rel=1e-7, abs=1e-9), trial
+        x, y, zb = r.x, r.multipliers, r.bound_multipliers
+        scale = 1 + np.abs(H).max() * (1 + np.abs(x).max()) + np.abs(f).max()
+        assert np.max(np.abs(H @ x + f + A.T @ y + zb)) <= 1e-9 * scale
+        assert np.all(A @ x <= b + 1e-9 * (1 + np.abs(b))) and np.all(y >= 0)
+        assert np.all(x >= lb - 1e-9) and np.all(x <= ub + 1e-9)
+
+
+def test_dense_qp_reports_infeasible_constraints():
+    """Contradictory rows (a'x <= -1, -a'x <= -1): status infeasible, as OSQP's certificate says."""
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        n = int(rng.integers(2, 8))
+        a = rng.standard_normal(n)
+        A = np.vstack([a, -a, rng.standard_normal((3, n))])
+        b = np.concatenate([[-1.0, -1.0], rng.random(3)])
+        H = np.eye(n)
+        f = rng.standard_normal(n)
+        r = fracpp._core.dense_qp_solve(H, f, A, b, np.array([]), np.array([]))
+        ref = _osqp_solve(H, f, A, b, np.full(n, -np.inf), np.full(n, np.inf))
+        assert ref.info.status == "primal infeasible"
+        assert not r.success and r.status == fracpp._core.DenseQpStatus.infeasible
 
 
 def test_unconstrained_control_is_the_least_squares_solution():
@@ -332,10 +393,12 @@ def test_switched_model_reaches_the_orthant_enumeration_optimum():
     assert reached["warm"] >= 0.8 * count["warm"]
 
 
-def test_tiny_time_budget_returns_a_feasible_input_and_says_so():
+@pytest.mark.parametrize("solver", ["active_set", "nlopt"])
+def test_tiny_time_budget_returns_a_feasible_input_and_says_so(solver):
     rng = np.random.default_rng(3)
     model = random_model(rng, 30, 2, 2)
-    mpc = Mpc(model, 40, 10, wy=[1, 0.5], wdu=0.05, u_min=-1, u_max=1, du_min=-0.2, du_max=0.2, time_budget=1e-9)
+    mpc = Mpc(model, 40, 10, wy=[1, 0.5], wdu=0.05, u_min=-1, u_max=1, du_min=-0.2, du_max=0.2, time_budget=1e-9,
+              solver=solver)
     u = mpc.step(np.zeros(2), [5.0, -5.0])
     s = mpc.status
     assert s.status == MpcSolveStatus.time_budget and not s.success
@@ -368,7 +431,7 @@ def test_status_predictions_and_reset():
     (dict(Np=5, Nu=2, wy=[-1.0]), "wy"), (dict(Np=5, Nu=2, wy=[1.0, 2.0]), "wy"),
     (dict(Np=5, Nu=2, u_min=1, u_max=0), "u_min"), (dict(Np=5, Nu=2, du_max=0.0), "du_max"),
     (dict(Np=5, Nu=2, wy=0.0, wdu=0.0), "Hessian"), (dict(Np=5, Nu=2, disturbance="kalman"), "disturbance"),
-    (dict(Np=5, Nu=2, time_budget=-1), "time_budget"),
+    (dict(Np=5, Nu=2, time_budget=-1), "time_budget"), (dict(Np=5, Nu=2, solver="osqp"), "solver"),
 ])
 def test_bad_input_raises_value_error_naming_the_parameter(kw, name):
     model = SimpleNamespace(A=[[0.9]], B=[[0.1]], C=[[1.0]], D=[[0.0]], Ts=1.0, input_map="linear")

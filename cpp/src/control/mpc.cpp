@@ -133,6 +133,9 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
     throw std::invalid_argument("Nu must be in [1, Np = " + std::to_string(opt_.Np) + "], got " +
                                 std::to_string(opt_.Nu));
   }
+  if (split_ && opt_.solver == MpcSolver::active_set) {
+    throw std::invalid_argument("solver: active_set needs the linear input map (split_sign is solved by nlopt or auto)");
+  }
   Np_ = opt_.Np;
   Nu_ = opt_.Nu;
   nu_ = Nu_ * m_;
@@ -338,6 +341,101 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
     constraints(c.data(), zstart_.data(), Jz.data());
     Jx_ = Jz * Tu_;
   }
+  if (!split_ && opt_.solver != MpcSolver::nlopt) {
+    // The condensed QP in [U; s]: 1/2 [U; s]' diag(H, rho I) [U; s] + g' U = (J - c0) / 2, rows
+    // sign (u_i - u_{i-m}) <= sign du_bound (rate) and sign (G_r U - s_(j,b)) <= sign (bound - base_r)
+    // (soft), bounds u_min <= U <= u_max and s >= 0.
+    const Eigen::Index nsoft = static_cast<Eigen::Index>(soft_.size());
+    const Eigen::Index ns = Np_ * nsoft, nq = nu_ + ns;
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(nq, nq);
+    P.topLeftCorner(nu_, nu_) = H_;
+    P.diagonal().tail(ns).setConstant(opt_.slack_weight);
+    Eigen::MatrixXd Aq = Eigen::MatrixXd::Zero(nrate_ + ns, nq);
+    Eigen::Index row = 0;
+    for (Eigen::Index l = 0; l < Nu_; ++l) {
+      for (const Bound& b : rate_) {
+        const Eigen::Index i = l * m_ + b.channel;
+        Aq(row, i) = b.sign;
+        if (l > 0) Aq(row, i - m_) = -b.sign;
+        ++row;
+      }
+    }
+    for (Eigen::Index j = 0; j < Np_; ++j) {
+      for (Eigen::Index k = 0; k < nsoft; ++k) {
+        const Bound& b = soft_[static_cast<std::size_t>(k)];
+        Aq.row(row).head(nu_) = b.sign * G_.row(j * ny_ + b.channel);
+        Aq(row, nu_ + j * nsoft + k) = -1.0;
+        ++row;
+      }
+    }
+    DenseQpOptions qo;
+    qo.max_iterations = opt_.max_iterations;
+    qp_ = std::make_unique<DenseQp>(P, Aq, qo);
+    qf_ = Eigen::VectorXd::Zero(nq);
+    qb_ = Eigen::VectorXd::Zero(nrate_ + ns);
+    qlb_.resize(nq);
+    qub_.resize(nq);
+    qlb_.head(nu_) = lb_;
+    qub_.head(nu_) = ub_;
+    qlb_.tail(ns).setZero();
+    qub_.tail(ns).setConstant(kInf);
+  }
+  // Sparse products for the per-step model update and free response when they pay (the kernel
+  // models are block diagonal with sparse blocks); exact zeros only are dropped.
+  auto sparse_enough = [](const Eigen::MatrixXd& M) {
+    return M.size() >= 1024 && 4 * (M.array() != 0.0).count() <= M.size();
+  };
+  sparse_A_ = sparse_enough(model_.A);
+  if (sparse_A_) As_ = model_.A.sparseView();
+  sparse_F_ = sparse_enough(F_);
+  if (sparse_F_) Fs_ = F_.sparseView();
+}
+
+void Mpc::solve_active_set(std::chrono::steady_clock::time_point t0, MpcStatus& st) {
+  qf_.head(nu_) = g_;
+  Eigen::Index row = 0;
+  for (Eigen::Index l = 0; l < Nu_; ++l) {
+    for (const Bound& b : rate_) {
+      qb_(row++) = b.sign * (b.value + (l == 0 ? u_prev_(b.channel) : 0.0));
+    }
+  }
+  for (Eigen::Index j = 0; j < Np_; ++j) {
+    for (const Bound& b : soft_) qb_(row++) = b.sign * (b.value - base_(j * ny_ + b.channel));
+  }
+  const double left = opt_.time_budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.active_set = true;
+  if (!(left > 0.0)) {
+    st.status = MpcSolveStatus::time_budget;
+    st.message = "time budget reached before the QP: the shifted plan, projected on the bounds, is applied";
+    zsol_ = zstart_;
+    return;
+  }
+  const DenseQpResult& r = qp_->solve(qf_, qb_, qlb_, qub_, left);
+  st.iterations = r.iterations;
+  switch (r.status) {
+    case DenseQpStatus::optimal:
+      zsol_ = r.x.head(nu_);
+      project(zsol_.data());  // removes rounding-level excess over the hard bounds
+      st.status = MpcSolveStatus::converged;
+      st.success = true;
+      st.message = "optimal (active-set QP, Goldfarb-Idnani)";
+      break;
+    case DenseQpStatus::iteration_limit:
+      zsol_ = zstart_;
+      st.status = MpcSolveStatus::iteration_limit;
+      st.message = "QP iteration limit reached: the shifted plan, projected on the bounds, is applied";
+      break;
+    case DenseQpStatus::time_limit:
+      zsol_ = zstart_;
+      st.status = MpcSolveStatus::time_budget;
+      st.message = "time budget reached in the QP: the shifted plan, projected on the bounds, is applied";
+      break;
+    default:
+      zsol_ = zstart_;
+      st.status = MpcSolveStatus::fallback;
+      st.message = "the QP reported its hard constraints infeasible (rounding): the shifted plan, projected, is applied";
+      break;
+  }
 }
 
 Mpc::~Mpc() {
@@ -373,6 +471,7 @@ void Mpc::reset(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eigen::Ref<co
   base_ = F_ * x_;
   R_ = base_;
   have_plan_ = false;
+  if (qp_) qp_->reset_warm_start();
   zsol_.head(nu_) = u_prev_.replicate(Nu_, 1);
   status_ = MpcStatus{};
 }
@@ -591,7 +690,11 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
     }
   }
   x_solve_ = x_;
-  base_.noalias() = F_ * x_;
+  if (sparse_F_) {
+    base_.noalias() = Fs_ * x_;
+  } else {
+    base_.noalias() = F_ * x_;
+  }
   for (Eigen::Index j = 0; j < Np_; ++j) {
     base_.segment(j * ny_, ny_) += d_;
     R_.segment(j * ny_, ny_) = reference.col(reference.cols() == 1 ? 0 : j);
@@ -625,7 +728,9 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
         st.message = "unconstrained optimum (closed form), all constraints inactive";
       }
     }
-    if (st.status == MpcSolveStatus::not_solved) {
+    if (st.status == MpcSolveStatus::not_solved && qp_) {
+      solve_active_set(t0, st);
+    } else if (st.status == MpcSolveStatus::not_solved) {
       to_solver(zstart_, xs_.data());
       evaluations_ = 0;
       double f = 0.0;
@@ -735,7 +840,11 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
   u_out_ = zsol_.head(m_);
   // The model state follows the applied input: xi(k+1) = A xi(k) + B v(u(k)).
   input_map(zsol_.data(), vstack_);
-  x_.noalias() = model_.A * x_solve_;
+  if (sparse_A_) {
+    x_.noalias() = As_ * x_solve_;
+  } else {
+    x_.noalias() = model_.A * x_solve_;
+  }
   x_.noalias() += model_.B * vstack_.head(nv_);
   u_prev_ = u_out_;
   st.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

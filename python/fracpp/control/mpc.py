@@ -15,6 +15,7 @@ MpcStatus = _core.MpcStatus
 _INPUT_MAPS = ("linear", "split_sign")
 _DISTURBANCES = ("constant_output", "none")
 _BOUND_SOLVERS = ("lbfgs", "ccsaq")
+_SOLVERS = ("auto", "active_set", "nlopt")
 
 
 def _model_arrays(model):
@@ -47,10 +48,11 @@ class Mpc:
 
     Minimizes, at each sample, the condensed cost (eq. 4.36 plus input and move weights)
     ``sum_{j=1..Np} |y(k+j) - r(k+j)|^2_Wy + sum_{j=0..Np-1} |u(k+j) - u_target|^2_Wu
-    + sum_{j=0..Nu-1} |du(k+j)|^2_Wdu + slack_weight sum_i (eps_i + eps_i^2)`` under the
+    + sum_{j=0..Nu-1} |du(k+j)|^2_Wdu + slack_weight sum_{j,i} eps_i(k+j)^2`` under the
     constraints of eq. 4.37: input and input-rate bounds (hard; the first move is counted from the
-    last applied input), output bounds soft (one slack ``eps_i >= 0`` per bounded output, an
-    exact penalty, so the problem is never infeasible). Moves are blocked after ``Nu``.
+    last applied input), output bounds soft (one slack ``eps_i(k+j) >= 0`` per bounded output and
+    sample, squared in the cost, so the problem is never infeasible; a binding bound is exceeded
+    by about its multiplier / (2 slack_weight)). Moves are blocked after ``Nu``.
 
     Parameters
     ----------
@@ -73,11 +75,16 @@ class Mpc:
         ``"constant_output"``: ``d = y_measured - y_model`` held over the horizon (offset-free
         tracking under constant disturbances and model errors for stable plants).
     time_budget : float
-        Seconds per step for the solver (NLopt maxtime); inf: none.
+        Seconds per step for the solver (NLopt maxtime, the QP's time limit); inf: none.
     max_iterations : int
-        Objective evaluations per step (NLopt maxeval).
+        Objective evaluations per step (NLopt maxeval), or active-set changes of the QP.
     bound_solver : {"lbfgs", "ccsaq"}
         NLopt algorithm when only input bounds apply (SLSQP is used with rate or output bounds).
+    solver : {"auto", "active_set", "nlopt"}
+        ``"active_set"``: the condensed QP solved exactly by the Goldfarb-Idnani dual active-set
+        method (C++ ``DenseQp``; the soft output bounds as slack variables), linear models only;
+        ``"nlopt"``: NLopt as above; ``"auto"``: active_set for linear models, nlopt for
+        ``split_sign``.
     tolerance : float
         Relative tolerance of the solver.
 
@@ -92,7 +99,7 @@ class Mpc:
     def __init__(self, model, Np, Nu, *, wy=None, wu=None, wdu=None, u_target=None, u_min=None,
                  u_max=None, du_min=None, du_max=None, y_min=None, y_max=None, slack_weight=1e4,
                  disturbance="constant_output", time_budget=np.inf, max_iterations=2000,
-                 bound_solver="lbfgs", tolerance=1e-12):
+                 bound_solver="lbfgs", tolerance=1e-12, solver="auto"):
         A, B, C, D, Ts, input_map = _model_arrays(model)
         ny = C.shape[0]
         m = B.shape[1] // 2 if input_map == "split_sign" else B.shape[1]
@@ -108,7 +115,8 @@ class Mpc:
             disturbance=choice(disturbance, _DISTURBANCES, "disturbance"),
             bound_solver=choice(bound_solver, _BOUND_SOLVERS, "bound_solver"),
             time_budget=real(time_budget, "time_budget"),
-            max_iterations=integer(max_iterations, "max_iterations"), tolerance=real(tolerance, "tolerance"))
+            max_iterations=integer(max_iterations, "max_iterations"), tolerance=real(tolerance, "tolerance"),
+            solver=choice(solver, _SOLVERS, "solver"))
         self.Np, self.Nu = int(Np), int(Nu)
 
     @property

@@ -21,6 +21,9 @@
 /// optimum a bound that binds is exceeded by about multiplier / (2 rho) (raise slack_weight to
 /// tighten it). A linear (exact) slack term was tried first: its large multipliers and the shared
 /// slack of all samples made SLSQP's line search stall on about half the soft-constrained cases.
+/// The active-set path (MpcSolver, control/qp.hpp) solves this same cost exactly: the slacks
+/// become QP variables s(j, i) >= 0 with rho s^2 in the cost and one linear row per bounded output
+/// and sample, so the optimum of the squared-slack problem is reached to rounding.
 
 #include <Eigen/Core>
 #include <chrono>
@@ -28,7 +31,11 @@
 #include <limits>
 #include <vector>
 
+#include <Eigen/SparseCore>
+#include <memory>
+
 #include "fracpp/control/mpc_model.hpp"
+#include "fracpp/control/qp.hpp"
 
 struct nlopt_opt_s;
 
@@ -49,6 +56,16 @@ enum class MpcBoundSolver {
   ccsaq,   ///< NLOPT_LD_CCSAQ (conservative convex separable quadratic approximations)
 };
 
+/// The solver of a step whose unconstrained optimum violates a constraint.
+enum class MpcSolver {
+  /// active_set for the linear input map, nlopt for split_sign (Python "auto")
+  automatic,
+  /// The condensed QP by DenseQp (Goldfarb-Idnani 1983; control/qp.hpp), exact: input bounds as
+  /// bounds, rate bounds as rows, soft output bounds as slack variables (linear input map only).
+  active_set,
+  nlopt,  ///< NLopt as described in the file comment (LD_SLSQP / the bound solver)
+};
+
 /// Options of an Mpc: horizons, weights (vectors, one entry per channel; empty = default),
 /// bounds (empty = unbounded, entries may be +-inf), solver limits.
 struct MpcOptions {
@@ -63,17 +80,22 @@ struct MpcOptions {
   double slack_weight = 1e4;
   MpcDisturbance disturbance = MpcDisturbance::constant_output;
   MpcBoundSolver bound_solver = MpcBoundSolver::lbfgs;
-  /// Wall-clock budget of one step's solve in seconds (NLopt maxtime); inf = none.
+  MpcSolver solver = MpcSolver::automatic;
+  /// Wall-clock budget of one step's solve in seconds (NLopt maxtime, or DenseQp's time limit);
+  /// inf = none.
   double time_budget = std::numeric_limits<double>::infinity();
-  int max_iterations = 2000;  ///< NLopt maxeval (objective evaluations) per step, >= 1
+  /// NLopt maxeval (objective evaluations) per step, or DenseQp's active-set changes, >= 1
+  int max_iterations = 2000;
   double tolerance = 1e-12;   ///< relative tolerance on the cost and the decision variables
 };
 
 /// Outcome of a step's solve.
 enum class MpcSolveStatus {
-  converged,        ///< NLopt met its tolerances (or the unconstrained optimum was feasible)
-  iteration_limit,  ///< max_iterations reached: the best feasible iterate is applied
-  time_budget,      ///< time_budget reached: the best feasible iterate is applied
+  converged,        ///< NLopt met its tolerances, the QP is optimal, or the unconstrained optimum was feasible
+  /// max_iterations reached: the best feasible iterate is applied (with the active-set solver,
+  /// whose iterates are not primal feasible, the shifted plan projected on the bounds)
+  iteration_limit,
+  time_budget,      ///< time_budget reached: the best feasible iterate is applied (as iteration_limit)
   roundoff_limited, ///< NLopt stopped on roundoff, usually at the optimum: its iterate is applied
   fallback,         ///< the solver failed or produced a non-finite plan: the shifted plan, projected
   not_solved,       ///< no step yet
@@ -83,12 +105,14 @@ enum class MpcSolveStatus {
 struct MpcStatus {
   bool success = false;  ///< converged or roundoff_limited
   MpcSolveStatus status = MpcSolveStatus::not_solved;
-  int iterations = 0;               ///< objective evaluations of NLopt (0 for the closed-form path)
+  /// objective evaluations of NLopt, active-set changes of DenseQp (0 for the closed-form path)
+  int iterations = 0;
   double cost = 0.0;                ///< J of the applied plan (the file comment's cost)
   double constraint_violation = 0;  ///< largest violation of the hard constraints (input, rate)
   double output_violation = 0;      ///< largest slack: the soft output bounds exceeded by
   double solve_time = 0.0;          ///< seconds spent in the step's solve
   int nlopt_result = 0;             ///< NLopt's return code (0 when NLopt was not called)
+  bool active_set = false;          ///< the step was solved by the active-set QP (DenseQp)
   const char* message = "no step yet";
 };
 
@@ -104,6 +128,12 @@ struct MpcStatus {
 /// otherwise the bound solver in variables scaled by sqrt(diag H). The split_sign map makes the cost piecewise quadratic; it is
 /// solved as such (the gradient follows the sign of each input, one-sided at u = 0), from two
 /// starts (the shifted plan and u = 0); the result is a local optimum, not certified global.
+///
+/// With MpcSolver::active_set (the default for linear models), a step that needs a solver solves
+/// the condensed QP exactly by DenseQp in the variables [U; slacks], warm-started from the previous
+/// step's active set; it allocates nothing. The model update and the free response use sparse
+/// products (Eigen::SparseMatrix, built at construction) when A or F has at most a quarter of
+/// its entries nonzero (the block-diagonal kernel models of mpc_model_from_tf_matrix).
 ///
 /// Allocation: step() allocates nothing itself (checked by counting operator new in the test);
 /// NLopt's C code allocates with malloc when it is called: nlopt_optimize's work arrays (SLSQP's,
@@ -183,6 +213,14 @@ class Mpc {
   };
   std::vector<Bound> rate_, soft_;  // finite rate bounds (per move) and output bounds (per sample)
   std::vector<Bound> ubound_;       // input bounds as constraints (whitened variables only)
+  // Active-set path: QP in [U; s] (s: one slack per soft bound and sample), rows rate then soft.
+  std::unique_ptr<DenseQp> qp_;
+  Eigen::VectorXd qf_, qb_, qlb_, qub_;
+  Eigen::Index nqrate_ = 0;
+  void solve_active_set(std::chrono::steady_clock::time_point t0, MpcStatus& st);
+  // Sparse copies of A and F when sparse enough (empty otherwise).
+  Eigen::SparseMatrix<double, Eigen::RowMajor> As_, Fs_;
+  bool sparse_A_ = false, sparse_F_ = false;
   Eigen::Index nbound_ = 0, nc_ = 0;
   bool whiten_ = false;             // SLSQP in x = L' U (linear map with constraints)
   Eigen::MatrixXd Lt_, Tu_;         // L' and its inverse

@@ -307,3 +307,58 @@ TEST(Mpc, ActiveSetNeedsTheLinearInputMap) {
   expect_invalid(p, o, "solver");
 }
 }  // namespace
+
+namespace {
+// A block-diagonal model of 64 states (8 blocks of 8: an eighth of A nonzero), so Mpc takes its
+// sparse products: the state update is checked against a dense product here, the inputs against
+// a controller on the same model in dense coordinates x' = T x (T orthogonal, T A T' dense: the
+// dense path, the same input-output map), and the steps (active-set QP with rate and soft
+// bounds) allocate nothing.
+TEST(Mpc, SparseModelPathMatchesDenseProductsWithoutAllocating) {
+  std::mt19937 gen(17);
+  const Eigen::Index nb = 8, bs = 8, n = nb * bs;
+  MpcModel p;
+  p.A = MatrixXd::Zero(n, n);
+  for (Eigen::Index k = 0; k < nb; ++k) {
+    MatrixXd blk = random_matrix(gen, bs, bs);
+    blk *= 0.9 / Eigen::EigenSolver<MatrixXd>(blk).eigenvalues().cwiseAbs().maxCoeff();
+    p.A.block(k * bs, k * bs, bs, bs) = blk;
+  }
+  p.B = random_matrix(gen, n, 2);
+  p.C = MatrixXd::Zero(2, n);
+  // Each output sees one block, so F = [C A; ..; C A^Np] is sparse too (an eighth nonzero).
+  p.C.block(0, 0, 1, bs) = random_matrix(gen, 1, bs);
+  p.C.block(1, bs, 1, bs) = random_matrix(gen, 1, bs);
+  p.D = MatrixXd::Zero(2, 2);
+  p.Ts = 0.1;
+  MpcOptions o = bounded_options(2);
+  o.y_max = VectorXd::Constant(2, 3.0);
+  o.disturbance = MpcDisturbance::none;
+  Mpc mpc(p, o);
+  const MatrixXd T = random_matrix(gen, n, n).householderQr().householderQ();
+  MpcModel pd = p;
+  pd.A = T * p.A * T.transpose();
+  pd.B = T * p.B;
+  pd.C = p.C * T.transpose();
+  Mpc dense(pd, o);
+  VectorXd x = VectorXd::Zero(n), r(2), expected(n);
+  long allocations = 0;
+  int qp_steps = 0;
+  for (int k = 0; k < 60; ++k) {
+    r << ((k / 20) % 2 ? 4.0 : -4.0), 1.0;
+    const VectorXd xs = mpc.state();
+    const long before = g_allocations.load();
+    const VectorXd& u = mpc.step(p.C * x, r);
+    allocations += g_allocations.load() - before;
+    qp_steps += mpc.status().active_set;
+    EXPECT_TRUE(mpc.status().success) << mpc.status().message;
+    const VectorXd ud = dense.step(p.C * x, r);
+    EXPECT_LE((u - ud).cwiseAbs().maxCoeff(), 1e-8) << k;
+    expected = p.A * xs + p.B * u;
+    EXPECT_LE((mpc.state() - expected).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + expected.cwiseAbs().maxCoeff()));
+    x = expected;
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(qp_steps, 10);
+}
+}  // namespace

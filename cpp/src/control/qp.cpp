@@ -45,6 +45,8 @@ DenseQp::DenseQp(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<co
   }
   A_ = A.rows() > 0 ? Eigen::MatrixXd(A) : Eigen::MatrixXd(0, n_);
   anorm_ = A_.rowwise().norm();
+  J0_ = Eigen::MatrixXd::Identity(n_, n_);
+  llt_.matrixU().solveInPlace(J0_);  // L^-T, the start of every solve
   J_.resize(n_, n_);
   R_ = Eigen::MatrixXd::Zero(n_, n_);
   d_.resize(n_);
@@ -168,8 +170,7 @@ const DenseQpResult& DenseQp::solve(const Eigen::Ref<const Eigen::VectorXd>& f,
   x = -f;
   llt_.matrixL().solveInPlace(x);
   llt_.matrixU().solveInPlace(x);
-  J_.setIdentity();
-  llt_.matrixU().solveInPlace(J_);
+  J_ = J0_;
   q_ = 0;
   act_.clear();
   std::fill(is_active_.begin(), is_active_.end(), 0);

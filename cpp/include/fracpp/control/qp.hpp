@@ -91,6 +91,7 @@ class DenseQp {
   Eigen::MatrixXd H_, A_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::VectorXd anorm_;   // norms of A's rows
+  Eigen::MatrixXd J0_;      // L^-T
   Eigen::MatrixXd J_, R_;   // J = L^-T Q (n x n), R upper triangular (first q columns used)
   Eigen::VectorXd d_, z_, r_, u_, un_, lo_, hi_, bb_;
   std::vector<int> act_, previous_;

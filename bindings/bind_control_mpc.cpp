@@ -112,7 +112,7 @@ void bind_control_mpc(py::module_& m) {
                        const Eigen::VectorXd& du_min, const Eigen::VectorXd& du_max, const Eigen::VectorXd& y_min,
                        const Eigen::VectorXd& y_max, double slack_weight, const std::string& disturbance,
                        const std::string& bound_solver, double time_budget, int max_iterations, double tolerance,
-                       const std::string& solver) {
+                       const std::string& solver, double slack_linear_weight) {
              MpcModel model;
              model.A = A;
              model.B = B;
@@ -140,6 +140,7 @@ void bind_control_mpc(py::module_& m) {
              o.max_iterations = max_iterations;
              o.tolerance = tolerance;
              o.solver = parse_solver(solver);
+             o.slack_linear_weight = slack_linear_weight;
              return new Mpc(model, o);
            }),
            py::arg("A"), py::arg("B"), py::arg("C"), py::arg("D"), py::arg("Ts"), py::arg("input_map") = "linear",
@@ -149,7 +150,8 @@ void bind_control_mpc(py::module_& m) {
            py::arg("du_min") = Eigen::VectorXd(), py::arg("du_max") = Eigen::VectorXd(),
            py::arg("y_min") = Eigen::VectorXd(), py::arg("y_max") = Eigen::VectorXd(), py::arg("slack_weight") = 1e4,
            py::arg("disturbance") = "constant_output", py::arg("bound_solver") = "lbfgs", py::arg("time_budget") = inf,
-           py::arg("max_iterations") = 2000, py::arg("tolerance") = 1e-12, py::arg("solver") = "auto")
+           py::arg("max_iterations") = 2000, py::arg("tolerance") = 1e-12, py::arg("solver") = "auto",
+           py::arg("slack_linear_weight") = 0.0)
       .def(
           "step",
           [](Mpc& c, const Eigen::Ref<const Eigen::VectorXd>& y, const Eigen::Ref<const Eigen::MatrixXd>& r) {

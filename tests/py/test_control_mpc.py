@@ -67,11 +67,12 @@ class Instance:
         y = (self.free + self.G @ z).reshape(self.Np, self.ny)
         return np.maximum(0.0, np.maximum(y - self.b["y_max"], self.b["y_min"] - y))
 
-    def cost(self, z, rho):
+    def cost(self, z, rho, lin=0.0):
         e = self.free + self.G @ z - self.R
         u = self.E @ z
         du = self.S @ z - self.s0
-        return e @ (self.Wy * e) + u @ (self.Wu * u) + du @ (self.Wdu * du) + rho * np.sum(self.eps(z) ** 2)
+        eps = self.eps(z)
+        return e @ (self.Wy * e) + u @ (self.Wu * u) + du @ (self.Wdu * du) + rho * np.sum(eps ** 2) + lin * np.sum(eps)
 
     def violation(self, z):
         b = self.b
@@ -80,9 +81,9 @@ class Instance:
         return max(np.max(b["u_min"] - U), np.max(U - b["u_max"]), np.max(b["du_min"] - dU),
                    np.max(dU - b["du_max"]), 0.0)
 
-    def osqp(self, rho):
+    def osqp(self, rho, lin=0.0):
         """OSQP on the QP with explicit slacks: one per bounded output and sample, eps >= 0,
-        y - eps <= y_max, y + eps >= y_min, penalty rho eps^2."""
+        y - eps <= y_max, y + eps >= y_min, penalty rho eps^2 + lin eps."""
         nz, Nu, Np, ny = self.m * self.Nu, self.Nu, self.Np, self.ny
         soft = np.flatnonzero(np.isfinite(self.b["y_max"]) | np.isfinite(self.b["y_min"]))
         ns = soft.size * Np
@@ -92,7 +93,7 @@ class Instance:
         P = np.zeros((nz + ns, nz + ns))
         P[:nz, :nz] = 2 * H
         P[nz:, nz:] = 2 * rho * np.eye(ns)
-        q = np.concatenate([q, np.zeros(ns)])
+        q = np.concatenate([q, np.full(ns, lin)])
         I = np.eye(nz + ns)
         rows = [I[:nz], np.hstack([self.S, np.zeros((nz, ns))])]
         lo = [np.tile(self.b["u_min"], Nu), np.tile(self.b["du_min"], Nu) + self.s0]
@@ -170,8 +171,9 @@ def test_random_instances_match_osqp_optimum(solver):
           f"mean MPC step {1e3 * t_mpc / 1000:.3f} ms")
 
 
-@pytest.mark.parametrize("solver, rho", [("active_set", 100.0), ("active_set", 1e3), ("nlopt", 100.0)])
-def test_soft_output_bounds_against_osqp(solver, rho):
+@pytest.mark.parametrize("solver, rho, lin", [("active_set", 100.0, 0.0), ("active_set", 1e3, 0.0),
+                                              ("active_set", 10.0, 30.0), ("nlopt", 100.0, 0.0)])
+def test_soft_output_bounds_against_osqp(solver, rho, lin):
     """Soft output bounds (squared per-sample slacks) on 150 seeded instances: the hard
     constraints always hold and the plan is never better than OSQP's optimum (a check of both
     sides); the exact active-set QP (slack variables) reaches the optimum to 1e-6 on every
@@ -182,17 +184,18 @@ def test_soft_output_bounds_against_osqp(solver, rho):
     for trial in range(150):
         model, Np, Nu, wy, wu, wdu, x0, u0, r, b = random_instance(rng, soft=True)
         inst = Instance(model, Np, Nu, wy, wu, wdu, x0, u0, r, b)
-        mpc = mpc_for(model, Np, Nu, wy, wu, wdu, b, slack_weight=rho, solver=solver)
+        mpc = mpc_for(model, Np, Nu, wy, wu, wdu, b, slack_weight=rho, solver=solver, slack_linear_weight=lin)
         mpc.reset(x0, u0)
         mpc.step(model.C @ x0, r)
         z = mpc.planned_inputs()[:, :Nu].T.ravel()
-        J, J_ref = inst.cost(z, rho), inst.cost(inst.osqp(rho), rho)
+        J, J_ref = inst.cost(z, rho, lin), inst.cost(inst.osqp(rho, lin), rho, lin)
+        assert mpc.status.cost == pytest.approx(J, rel=1e-9, abs=1e-12), trial
         assert inst.violation(z) <= 1e-9, trial
         assert J >= J_ref - 1e-7 * abs(J_ref), (trial, J, J_ref)
         assert mpc.status.output_violation == pytest.approx(inst.eps(z).max(), rel=1e-9, abs=1e-12)
         total += 1
         reached += J <= J_ref + 1e-6 * abs(J_ref)
-    print(f"soft output bounds ({solver}, rho {rho:g}): optimum reached in {reached}/{total}")
+    print(f"soft output bounds ({solver}, rho {rho:g}, linear {lin:g}): optimum reached in {reached}/{total}")
     assert reached >= (total if solver == "active_set" else 0.95 * total)
 
 
@@ -432,6 +435,7 @@ def test_status_predictions_and_reset():
     (dict(Np=5, Nu=2, u_min=1, u_max=0), "u_min"), (dict(Np=5, Nu=2, du_max=0.0), "du_max"),
     (dict(Np=5, Nu=2, wy=0.0, wdu=0.0), "Hessian"), (dict(Np=5, Nu=2, disturbance="kalman"), "disturbance"),
     (dict(Np=5, Nu=2, time_budget=-1), "time_budget"), (dict(Np=5, Nu=2, solver="osqp"), "solver"),
+    (dict(Np=5, Nu=2, slack_linear_weight=-1.0), "slack_linear_weight"),
 ])
 def test_bad_input_raises_value_error_naming_the_parameter(kw, name):
     model = SimpleNamespace(A=[[0.9]], B=[[0.1]], C=[[1.0]], D=[[0.0]], Ts=1.0, input_map="linear")

@@ -169,6 +169,9 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
   if (!(std::isfinite(opt_.slack_weight) && opt_.slack_weight > 0.0)) {
     throw std::invalid_argument("slack_weight must be positive and finite, got " + fmt(opt_.slack_weight));
   }
+  if (!(std::isfinite(opt_.slack_linear_weight) && opt_.slack_linear_weight >= 0.0)) {
+    throw std::invalid_argument("slack_linear_weight must be finite and >= 0, got " + fmt(opt_.slack_linear_weight));
+  }
   if (!(opt_.time_budget > 0.0)) throw std::invalid_argument("time_budget must be > 0 (inf = none), got " + fmt(opt_.time_budget));
   if (opt_.max_iterations < 1) {
     throw std::invalid_argument("max_iterations must be >= 1, got " + std::to_string(opt_.max_iterations));
@@ -342,7 +345,7 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
     Jx_ = Jz * Tu_;
   }
   if (!split_ && opt_.solver != MpcSolver::nlopt) {
-    // The condensed QP in [U; s]: 1/2 [U; s]' diag(H, rho I) [U; s] + g' U = (J - c0) / 2, rows
+    // The condensed QP in [U; s]: 1/2 [U; s]' diag(H, rho I) [U; s] + g' U + rho1/2 1's = (J - c0) / 2, rows
     // sign (u_i - u_{i-m}) <= sign du_bound (rate) and sign (G_r U - s_(j,b)) <= sign (bound - base_r)
     // (soft), bounds u_min <= U <= u_max and s >= 0.
     const Eigen::Index nsoft = static_cast<Eigen::Index>(soft_.size());
@@ -372,6 +375,7 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
     qo.max_iterations = opt_.max_iterations;
     qp_ = std::make_unique<DenseQp>(P, Aq, qo);
     qf_ = Eigen::VectorXd::Zero(nq);
+    qf_.tail(ns).setConstant(0.5 * opt_.slack_linear_weight);
     qb_ = Eigen::VectorXd::Zero(nrate_ + ns);
     qlb_.resize(nq);
     qub_.resize(nq);
@@ -532,8 +536,8 @@ double Mpc::cost_and_gradient(const double* z, double* grad) {
         const Eigen::Index r = j * ny_ + b.channel;
         const double v = b.sign * (yhat_(r) - b.value);
         if (v > 0.0) {
-          J += opt_.slack_weight * v * v;
-          w_(r) += opt_.slack_weight * v * b.sign;
+          J += (opt_.slack_weight * v + opt_.slack_linear_weight) * v;
+          w_(r) += (opt_.slack_weight * v + 0.5 * opt_.slack_linear_weight) * b.sign;
         }
       }
     }

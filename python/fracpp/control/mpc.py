@@ -48,7 +48,8 @@ class Mpc:
 
     Minimizes, at each sample, the condensed cost (eq. 4.36 plus input and move weights)
     ``sum_{j=1..Np} |y(k+j) - r(k+j)|^2_Wy + sum_{j=0..Np-1} |u(k+j) - u_target|^2_Wu
-    + sum_{j=0..Nu-1} |du(k+j)|^2_Wdu + slack_weight sum_{j,i} eps_i(k+j)^2`` under the
+    + sum_{j=0..Nu-1} |du(k+j)|^2_Wdu + sum_{j,i} (slack_weight eps_i(k+j)^2
+    + slack_linear_weight eps_i(k+j))`` under the
     constraints of eq. 4.37: input and input-rate bounds (hard; the first move is counted from the
     last applied input), output bounds soft (one slack ``eps_i(k+j) >= 0`` per bounded output and
     sample, squared in the cost, so the problem is never infeasible; a binding bound is exceeded
@@ -70,7 +71,11 @@ class Mpc:
     u_min, u_max, du_min, du_max, y_min, y_max : float or array_like, optional
         Bounds per channel (None or +-inf: none). ``du_min < 0 < du_max``.
     slack_weight : float
-        Penalty of the output slacks.
+        Penalty of the squared output slacks.
+    slack_linear_weight : float
+        Penalty of the output slacks themselves (default 0): above the multipliers of the binding
+        output bounds it makes the penalty exact (no bound exceeded when it can be met). Solved
+        exactly by ``solver="active_set"``.
     disturbance : {"constant_output", "none"}
         ``"constant_output"``: ``d = y_measured - y_model`` held over the horizon (offset-free
         tracking under constant disturbances and model errors for stable plants).
@@ -99,7 +104,7 @@ class Mpc:
     def __init__(self, model, Np, Nu, *, wy=None, wu=None, wdu=None, u_target=None, u_min=None,
                  u_max=None, du_min=None, du_max=None, y_min=None, y_max=None, slack_weight=1e4,
                  disturbance="constant_output", time_budget=np.inf, max_iterations=2000,
-                 bound_solver="lbfgs", tolerance=1e-12, solver="auto"):
+                 bound_solver="lbfgs", tolerance=1e-12, solver="auto", slack_linear_weight=0.0):
         A, B, C, D, Ts, input_map = _model_arrays(model)
         ny = C.shape[0]
         m = B.shape[1] // 2 if input_map == "split_sign" else B.shape[1]
@@ -116,7 +121,8 @@ class Mpc:
             bound_solver=choice(bound_solver, _BOUND_SOLVERS, "bound_solver"),
             time_budget=real(time_budget, "time_budget"),
             max_iterations=integer(max_iterations, "max_iterations"), tolerance=real(tolerance, "tolerance"),
-            solver=choice(solver, _SOLVERS, "solver"))
+            solver=choice(solver, _SOLVERS, "solver"),
+            slack_linear_weight=real(slack_linear_weight, "slack_linear_weight"))
         self.Np, self.Nu = int(Np), int(Nu)
 
     @property

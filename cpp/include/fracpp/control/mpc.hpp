@@ -11,8 +11,8 @@
 /// Cost (eq. 4.36 plus input and move weights, W diagonal per channel):
 ///   J = sum_{j=1..Np} (y(k+j) - r(k+j))' W_y (y(k+j) - r(k+j))
 ///     + sum_{j=0..Np-1} (u(k+j) - u_target)' W_u (u(k+j) - u_target)
-///     + sum_{j=0..Nu-1} du(k+j)' W_du du(k+j)  +  rho * sum_{j=1..Np} sum_i eps_i(k+j)^2,
-/// du(k) = u(k) - u(k-1) (the last applied input). Constraints (eq. 4.37), per channel:
+///     + sum_{j=0..Nu-1} du(k+j)' W_du du(k+j)  +  sum_{j=1..Np} sum_i (rho eps_i(k+j)^2 + rho1 eps_i(k+j)),
+/// du(k) = u(k) - u(k-1) (the last applied input), rho1 = slack_linear_weight (default 0). Constraints (eq. 4.37), per channel:
 ///   u_min <= u(k+j) <= u_max,  du_min <= du(k+j) <= du_max  (hard),
 ///   y_min - eps_i(k+j) <= y_i(k+j) <= y_max + eps_i(k+j), eps >= 0  (soft: one slack per bounded
 ///   output and sample, eliminated: eps = max(0, y - y_max, y_min - y)).
@@ -22,7 +22,7 @@
 /// tighten it). A linear (exact) slack term was tried first: its large multipliers and the shared
 /// slack of all samples made SLSQP's line search stall on about half the soft-constrained cases.
 /// The active-set path (MpcSolver, control/qp.hpp) solves this same cost exactly: the slacks
-/// become QP variables s(j, i) >= 0 with rho s^2 in the cost and one linear row per bounded output
+/// become QP variables s(j, i) >= 0 with rho s^2 + rho1 s in the cost and one linear row per bounded output
 /// and sample, so the optimum of the squared-slack problem is reached to rounding.
 
 #include <Eigen/Core>
@@ -78,6 +78,11 @@ struct MpcOptions {
   Eigen::VectorXd u_min, u_max, du_min, du_max, y_min, y_max;
   /// Weight rho of the squared output slacks (see the file comment), > 0.
   double slack_weight = 1e4;
+  /// Weight of a linear term on the output slacks, sum_j sum_i eps_i(k+j), >= 0: above the largest
+  /// multiplier of a binding output bound it makes the penalty exact (no bound exceeded when the
+  /// hard constraints allow meeting it). Exact in the active-set QP; NLopt sees a cost whose
+  /// gradient jumps at a bound (slower, see the file comment). Default 0 (squared slacks only).
+  double slack_linear_weight = 0.0;
   MpcDisturbance disturbance = MpcDisturbance::constant_output;
   MpcBoundSolver bound_solver = MpcBoundSolver::lbfgs;
   MpcSolver solver = MpcSolver::automatic;

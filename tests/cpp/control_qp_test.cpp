@@ -224,6 +224,36 @@ TEST(DenseQp, WarmStartReachesTheSameOptimumWithoutAllocating) {
   EXPECT_LT(warm_iterations, cold_iterations);
 }
 
+// set_warm_start with any list (out-of-range, inactive, duplicated indices) reaches the same
+// KKT point; given the optimal active set, the solve only adds those constraints.
+TEST(DenseQp, AnyWarmStartListIsSafe) {
+  std::mt19937 gen(31);
+  std::uniform_int_distribution<int> pick(-5, 120);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Instance I = random_instance(gen, 12, 30, trial % 2 == 0);
+    DenseQp qp(I.H, I.A);
+    const DenseQpResult& cold = qp.solve(I.f, I.b, I.lb, I.ub);
+    ASSERT_TRUE(cold.success);
+    // Eigen copies (malloc): a std::vector copy's inlined operator new/free pair trips GCC's
+    // mismatched-new-delete check against the counting operators above.
+    const Eigen::VectorXi optimal_set =
+        Eigen::Map<const Eigen::VectorXi>(cold.active.data(), static_cast<Eigen::Index>(cold.active.size()));
+    const VectorXd x_cold = cold.x;
+    const int cold_iterations = cold.iterations;
+    Eigen::VectorXi junk(30);
+    for (Eigen::Index i = 0; i < junk.size(); ++i) junk(i) = pick(gen);
+    qp.set_warm_start(junk.data(), static_cast<std::size_t>(junk.size()));
+    const DenseQpResult& r = qp.solve(I.f, I.b, I.lb, I.ub);
+    expect_kkt(I.H, I.f, I.A, I.b, I.lb, I.ub, r);
+    EXPECT_LE((r.x - x_cold).cwiseAbs().maxCoeff(), 1e-9);
+    qp.set_warm_start(optimal_set.data(), static_cast<std::size_t>(optimal_set.size()));
+    const DenseQpResult& w = qp.solve(I.f, I.b, I.lb, I.ub);
+    expect_kkt(I.H, I.f, I.A, I.b, I.lb, I.ub, w);
+    EXPECT_LE((w.x - x_cold).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LE(w.iterations, cold_iterations);
+  }
+}
+
 TEST(DenseQp, BadInputNamesTheParameter) {
   auto message = [](auto&& f) {
     try {

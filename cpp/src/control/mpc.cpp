@@ -374,6 +374,7 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
     DenseQpOptions qo;
     qo.max_iterations = opt_.max_iterations;
     qp_ = std::make_unique<DenseQp>(P, Aq, qo);
+    warm_.reserve(static_cast<std::size_t>(2 * nq));
     qf_ = Eigen::VectorXd::Zero(nq);
     qf_.tail(ns).setConstant(0.5 * opt_.slack_linear_weight);
     qb_ = Eigen::VectorXd::Zero(nrate_ + ns);
@@ -417,13 +418,45 @@ void Mpc::solve_active_set(std::chrono::steady_clock::time_point t0, MpcStatus& 
   const DenseQpResult& r = qp_->solve(qf_, qb_, qlb_, qub_, left);
   st.iterations = r.iterations;
   switch (r.status) {
-    case DenseQpStatus::optimal:
+    case DenseQpStatus::optimal: {
+      // The next step's problem is this one a sample later: its active set shifted by one move
+      // (rate rows, input bounds) or one sample (soft rows, slacks), the held last move and the
+      // last sample kept as well, is the likely final set; DenseQp tries it first.
+      const Eigen::Index nsoft = static_cast<Eigen::Index>(soft_.size()), nrb = static_cast<Eigen::Index>(rate_.size());
+      const Eigen::Index mrows = nrate_ + Np_ * nsoft, nq = nu_ + Np_ * nsoft;
+      warm_.clear();
+      auto push = [&](Eigen::Index k) {
+        if (warm_.size() < warm_.capacity()) warm_.push_back(static_cast<int>(k));
+      };
+      // Block of `width` indices per step, `steps` steps from `start`: step t -> t - 1 (t = 0
+      // dropped), the last step also kept.
+      auto shift = [&](Eigen::Index k, Eigen::Index start, Eigen::Index width, Eigen::Index steps) {
+        const Eigen::Index t = (k - start) / width;
+        if (t > 0) push(k - width);
+        if (t == steps - 1) push(k);
+      };
+      for (int k : r.active) {
+        if (k < nrate_) {
+          shift(k, 0, nrb, Nu_);
+        } else if (k < mrows) {
+          shift(k, nrate_, nsoft, Np_);
+        } else {
+          const Eigen::Index side = k < mrows + nq ? mrows : mrows + nq, v = k - side;
+          if (v < nu_) {
+            shift(k, side, m_, Nu_);
+          } else {
+            shift(k, side + nu_, nsoft, Np_);
+          }
+        }
+      }
+      qp_->set_warm_start(warm_.data(), warm_.size());
       zsol_ = r.x.head(nu_);
       project(zsol_.data());  // removes rounding-level excess over the hard bounds
       st.status = MpcSolveStatus::converged;
       st.success = true;
       st.message = "optimal (active-set QP, Goldfarb-Idnani)";
       break;
+    }
     case DenseQpStatus::iteration_limit:
       zsol_ = zstart_;
       st.status = MpcSolveStatus::iteration_limit;

@@ -58,12 +58,20 @@ DenseQp::DenseQp(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<co
   hi_.resize(n_);
   bb_.resize(m_);
   act_.reserve(static_cast<std::size_t>(n_));
-  previous_.reserve(static_cast<std::size_t>(n_));
+  previous_.reserve(static_cast<std::size_t>(2 * n_));
   is_active_.assign(static_cast<std::size_t>(m_ + 2 * n_), 0);
   result_.x = Eigen::VectorXd::Zero(n_);
   result_.multipliers = Eigen::VectorXd::Zero(m_);
   result_.bound_multipliers = Eigen::VectorXd::Zero(n_);
   result_.active.reserve(static_cast<std::size_t>(n_));
+}
+
+void DenseQp::set_warm_start(const int* indices, std::size_t count) {
+  previous_.clear();
+  const int total = static_cast<int>(m_ + 2 * n_);
+  for (std::size_t i = 0; i < count && previous_.size() < previous_.capacity(); ++i) {
+    if (indices[i] >= 0 && indices[i] < total) previous_.push_back(indices[i]);
+  }
 }
 
 double DenseQp::residual(int k) const {

@@ -221,7 +221,7 @@ class Mpc {
   // Active-set path: QP in [U; s] (s: one slack per soft bound and sample), rows rate then soft.
   std::unique_ptr<DenseQp> qp_;
   Eigen::VectorXd qf_, qb_, qlb_, qub_;
-  Eigen::Index nqrate_ = 0;
+  std::vector<int> warm_;  // the QP's active set shifted by one step (capacity reserved)
   void solve_active_set(std::chrono::steady_clock::time_point t0, MpcStatus& st);
   // Sparse copies of A and F when sparse enough (empty otherwise).
   Eigen::SparseMatrix<double, Eigen::RowMajor> As_, Fs_;

@@ -74,6 +74,11 @@ class DenseQp {
 
   /// Forget the previous active set (the next solve starts cold).
   void reset_warm_start() { previous_.clear(); }
+  /// The constraints the next solve tries first (replacing the previous active set), indices as
+  /// in DenseQpResult; out-of-range ones are ignored, at most 2n kept. Any list is safe: only
+  /// violated constraints are ever added. A receding-horizon caller passes the last active set
+  /// shifted by one step.
+  void set_warm_start(const int* indices, std::size_t count);
 
   const DenseQpResult& result() const { return result_; }
   Eigen::Index n_variables() const { return n_; }

@@ -144,31 +144,33 @@ def mpc_for(model, Np, Nu, wy, wu, wdu, b, **kw):
                du_max=b["du_max"], y_min=b["y_min"], y_max=b["y_max"], **kw)
 
 
-@pytest.mark.parametrize("solver", ["active_set", "nlopt"])
-def test_random_instances_match_osqp_optimum(solver):
-    """1000 seeded instances with active input bounds and (70 %) rate bounds."""
+def test_random_instances_match_osqp_optimum():
+    """1000 seeded instances with active input bounds and (70 %) rate bounds, each solved by both
+    solvers (the active-set QP and NLopt) against one OSQP reference."""
     rng = np.random.default_rng(2026)
     rho = 1e4
-    worst_rel, worst_viol, t_mpc = 0.0, 0.0, 0.0
+    solvers = ("active_set", "nlopt")
+    worst_rel, worst_viol, t_mpc = dict.fromkeys(solvers, 0.0), dict.fromkeys(solvers, 0.0), dict.fromkeys(solvers, 0.0)
     for trial in range(1000):
         model, Np, Nu, wy, wu, wdu, x0, u0, r, b = random_instance(rng)
         inst = Instance(model, Np, Nu, wy, wu, wdu, x0, u0, r, b)
-        mpc = mpc_for(model, Np, Nu, wy, wu, wdu, b, slack_weight=rho, solver=solver)
-        mpc.reset(x0, u0)
-        t0 = time.perf_counter()
-        mpc.step(model.C @ x0, r)
-        t_mpc += time.perf_counter() - t0
-        z = mpc.planned_inputs()[:, :Nu].T.ravel()
-        z_ref = inst.osqp(rho)
-        J, J_ref = inst.cost(z, rho), inst.cost(z_ref, rho)
-        rel = (J - J_ref) / abs(J_ref)
-        worst_rel = max(worst_rel, abs(rel))
-        worst_viol = max(worst_viol, inst.violation(z))
-        assert abs(J - J_ref) <= 1e-6 * abs(J_ref) + 1e-12, (trial, J, J_ref, mpc.status)
-        assert inst.violation(z) <= 1e-9, (trial, inst.violation(z))
-        assert abs(mpc.status.cost - J) <= 1e-9 * abs(J) + 1e-12, (trial, mpc.status.cost, J)
-    print(f"worst relative cost gap {worst_rel:.2e}, worst violation {worst_viol:.2e}, "
-          f"mean MPC step {1e3 * t_mpc / 1000:.3f} ms")
+        J_ref = inst.cost(inst.osqp(rho), rho)
+        for solver in solvers:
+            mpc = mpc_for(model, Np, Nu, wy, wu, wdu, b, slack_weight=rho, solver=solver)
+            mpc.reset(x0, u0)
+            t0 = time.perf_counter()
+            mpc.step(model.C @ x0, r)
+            t_mpc[solver] += time.perf_counter() - t0
+            z = mpc.planned_inputs()[:, :Nu].T.ravel()
+            J = inst.cost(z, rho)
+            worst_rel[solver] = max(worst_rel[solver], abs(J - J_ref) / abs(J_ref))
+            worst_viol[solver] = max(worst_viol[solver], inst.violation(z))
+            assert abs(J - J_ref) <= 1e-6 * abs(J_ref) + 1e-12, (solver, trial, J, J_ref, mpc.status)
+            assert inst.violation(z) <= 1e-9, (solver, trial, inst.violation(z))
+            assert abs(mpc.status.cost - J) <= 1e-9 * abs(J) + 1e-12, (solver, trial, mpc.status.cost, J)
+    for solver in solvers:
+        print(f"{solver}: worst relative cost gap {worst_rel[solver]:.2e}, worst violation "
+              f"{worst_viol[solver]:.2e}, mean MPC step {1e3 * t_mpc[solver] / 1000:.3f} ms")
 
 
 @pytest.mark.parametrize("solver, rho, lin", [("active_set", 100.0, 0.0), ("active_set", 1e3, 0.0),

@@ -11,8 +11,10 @@
 /// Cost (eq. 4.36 plus input and move weights, W diagonal per channel):
 ///   J = sum_{j=1..Np} (y(k+j) - r(k+j))' W_y (y(k+j) - r(k+j))
 ///     + sum_{j=0..Np-1} (u(k+j) - u_target)' W_u (u(k+j) - u_target)
-///     + sum_{j=0..Nu-1} du(k+j)' W_du du(k+j)  +  sum_{j=1..Np} sum_i (rho eps_i(k+j)^2 + rho1 eps_i(k+j)),
-/// du(k) = u(k) - u(k-1) (the last applied input), rho1 = slack_linear_weight (default 0). Constraints (eq. 4.37), per channel:
+///     + sum_{j=0..Nu-1} du(k+j)' W_du du(k+j)
+///     + sum_{j=1..Np} sum_i (rho eps_i(k+j)^2 + rho1 eps_i(k+j)),
+/// du(k) = u(k) - u(k-1) (the last applied input), rho = slack_weight, rho1 = slack_linear_weight
+/// (default 0). Constraints (eq. 4.37), per channel:
 ///   u_min <= u(k+j) <= u_max,  du_min <= du(k+j) <= du_max  (hard),
 ///   y_min - eps_i(k+j) <= y_i(k+j) <= y_max + eps_i(k+j), eps >= 0  (soft: one slack per bounded
 ///   output and sample, eliminated: eps = max(0, y - y_max, y_min - y)).
@@ -22,17 +24,16 @@
 /// tighten it). A linear (exact) slack term was tried first: its large multipliers and the shared
 /// slack of all samples made SLSQP's line search stall on about half the soft-constrained cases.
 /// The active-set path (MpcSolver, control/qp.hpp) solves this same cost exactly: the slacks
-/// become QP variables s(j, i) >= 0 with rho s^2 + rho1 s in the cost and one linear row per bounded output
-/// and sample, so the optimum of the squared-slack problem is reached to rounding.
+/// become QP variables s(j, i) >= 0 with rho s^2 + rho1 s in the cost and one linear row per
+/// bounded output and sample, so the optimum of the slack-penalized problem is reached to rounding.
 
-#include <Eigen/Core>
-#include <chrono>
 #include <Eigen/Cholesky>
-#include <limits>
-#include <vector>
-
+#include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <chrono>
+#include <limits>
 #include <memory>
+#include <vector>
 
 #include "fracpp/control/mpc_model.hpp"
 #include "fracpp/control/qp.hpp"
@@ -96,7 +97,8 @@ struct MpcOptions {
 
 /// Outcome of a step's solve.
 enum class MpcSolveStatus {
-  converged,        ///< NLopt met its tolerances, the QP is optimal, or the unconstrained optimum was feasible
+  /// NLopt met its tolerances, the QP is optimal, or the unconstrained optimum was feasible
+  converged,
   /// max_iterations reached: the best feasible iterate is applied (with the active-set solver,
   /// whose iterates are not primal feasible, the shifted plan projected on the bounds)
   iteration_limit,

@@ -133,6 +133,9 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
     throw std::invalid_argument("Nu must be in [1, Np = " + std::to_string(opt_.Np) + "], got " +
                                 std::to_string(opt_.Nu));
   }
+  if (split_ && opt_.solver == MpcSolver::active_set) {
+    throw std::invalid_argument("solver: active_set needs the linear input map (split_sign is solved by nlopt or auto)");
+  }
   Np_ = opt_.Np;
   Nu_ = opt_.Nu;
   nu_ = Nu_ * m_;
@@ -165,6 +168,9 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
   }
   if (!(std::isfinite(opt_.slack_weight) && opt_.slack_weight > 0.0)) {
     throw std::invalid_argument("slack_weight must be positive and finite, got " + fmt(opt_.slack_weight));
+  }
+  if (!(std::isfinite(opt_.slack_linear_weight) && opt_.slack_linear_weight >= 0.0)) {
+    throw std::invalid_argument("slack_linear_weight must be finite and >= 0, got " + fmt(opt_.slack_linear_weight));
   }
   if (!(opt_.time_budget > 0.0)) throw std::invalid_argument("time_budget must be > 0 (inf = none), got " + fmt(opt_.time_budget));
   if (opt_.max_iterations < 1) {
@@ -338,6 +344,135 @@ Mpc::Mpc(const MpcModel& model, const MpcOptions& options) : model_(model), opt_
     constraints(c.data(), zstart_.data(), Jz.data());
     Jx_ = Jz * Tu_;
   }
+  if (!split_ && opt_.solver != MpcSolver::nlopt) {
+    // The condensed QP in [U; s]: 1/2 [U; s]' diag(H, rho I) [U; s] + g' U + rho1/2 1's = (J - c0) / 2, rows
+    // sign (u_i - u_{i-m}) <= sign du_bound (rate) and sign (G_r U - s_(j,b)) <= sign (bound - base_r)
+    // (soft), bounds u_min <= U <= u_max and s >= 0.
+    const Eigen::Index nsoft = static_cast<Eigen::Index>(soft_.size());
+    const Eigen::Index ns = Np_ * nsoft, nq = nu_ + ns;
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(nq, nq);
+    P.topLeftCorner(nu_, nu_) = H_;
+    P.diagonal().tail(ns).setConstant(opt_.slack_weight);
+    Eigen::MatrixXd Aq = Eigen::MatrixXd::Zero(nrate_ + ns, nq);
+    Eigen::Index row = 0;
+    for (Eigen::Index l = 0; l < Nu_; ++l) {
+      for (const Bound& b : rate_) {
+        const Eigen::Index i = l * m_ + b.channel;
+        Aq(row, i) = b.sign;
+        if (l > 0) Aq(row, i - m_) = -b.sign;
+        ++row;
+      }
+    }
+    for (Eigen::Index j = 0; j < Np_; ++j) {
+      for (Eigen::Index k = 0; k < nsoft; ++k) {
+        const Bound& b = soft_[static_cast<std::size_t>(k)];
+        Aq.row(row).head(nu_) = b.sign * G_.row(j * ny_ + b.channel);
+        Aq(row, nu_ + j * nsoft + k) = -1.0;
+        ++row;
+      }
+    }
+    DenseQpOptions qo;
+    qo.max_iterations = opt_.max_iterations;
+    qp_ = std::make_unique<DenseQp>(P, Aq, qo);
+    warm_.reserve(static_cast<std::size_t>(2 * nq));
+    qf_ = Eigen::VectorXd::Zero(nq);
+    qf_.tail(ns).setConstant(0.5 * opt_.slack_linear_weight);
+    qb_ = Eigen::VectorXd::Zero(nrate_ + ns);
+    qlb_.resize(nq);
+    qub_.resize(nq);
+    qlb_.head(nu_) = lb_;
+    qub_.head(nu_) = ub_;
+    qlb_.tail(ns).setZero();
+    qub_.tail(ns).setConstant(kInf);
+  }
+  // Sparse products for the per-step model update and free response when they pay (the kernel
+  // models are block diagonal with sparse blocks); exact zeros only are dropped.
+  auto sparse_enough = [](const Eigen::MatrixXd& M) {
+    return M.size() >= 1024 && 4 * (M.array() != 0.0).count() <= M.size();
+  };
+  sparse_A_ = sparse_enough(model_.A);
+  if (sparse_A_) As_ = model_.A.sparseView();
+  sparse_F_ = sparse_enough(F_);
+  if (sparse_F_) Fs_ = F_.sparseView();
+}
+
+void Mpc::solve_active_set(std::chrono::steady_clock::time_point t0, MpcStatus& st) {
+  qf_.head(nu_) = g_;
+  Eigen::Index row = 0;
+  for (Eigen::Index l = 0; l < Nu_; ++l) {
+    for (const Bound& b : rate_) {
+      qb_(row++) = b.sign * (b.value + (l == 0 ? u_prev_(b.channel) : 0.0));
+    }
+  }
+  for (Eigen::Index j = 0; j < Np_; ++j) {
+    for (const Bound& b : soft_) qb_(row++) = b.sign * (b.value - base_(j * ny_ + b.channel));
+  }
+  const double left = opt_.time_budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.active_set = true;
+  if (!(left > 0.0)) {
+    st.status = MpcSolveStatus::time_budget;
+    st.message = "time budget reached before the QP: the shifted plan, projected on the bounds, is applied";
+    zsol_ = zstart_;
+    return;
+  }
+  const DenseQpResult& r = qp_->solve(qf_, qb_, qlb_, qub_, left);
+  st.iterations = r.iterations;
+  switch (r.status) {
+    case DenseQpStatus::optimal: {
+      // The next step's problem is this one a sample later: its active set shifted by one move
+      // (rate rows, input bounds) or one sample (soft rows, slacks), the held last move and the
+      // last sample kept as well, is the likely final set; DenseQp tries it first.
+      const Eigen::Index nsoft = static_cast<Eigen::Index>(soft_.size()), nrb = static_cast<Eigen::Index>(rate_.size());
+      const Eigen::Index mrows = nrate_ + Np_ * nsoft, nq = nu_ + Np_ * nsoft;
+      warm_.clear();
+      auto push = [&](Eigen::Index k) {
+        if (warm_.size() < warm_.capacity()) warm_.push_back(static_cast<int>(k));
+      };
+      // Block of `width` indices per step, `steps` steps from `start`: step t -> t - 1 (t = 0
+      // dropped), the last step also kept.
+      auto shift = [&](Eigen::Index k, Eigen::Index start, Eigen::Index width, Eigen::Index steps) {
+        const Eigen::Index t = (k - start) / width;
+        if (t > 0) push(k - width);
+        if (t == steps - 1) push(k);
+      };
+      for (int k : r.active) {
+        if (k < nrate_) {
+          shift(k, 0, nrb, Nu_);
+        } else if (k < mrows) {
+          shift(k, nrate_, nsoft, Np_);
+        } else {
+          const Eigen::Index side = k < mrows + nq ? mrows : mrows + nq, v = k - side;
+          if (v < nu_) {
+            shift(k, side, m_, Nu_);
+          } else {
+            shift(k, side + nu_, nsoft, Np_);
+          }
+        }
+      }
+      qp_->set_warm_start(warm_.data(), warm_.size());
+      zsol_ = r.x.head(nu_);
+      project(zsol_.data());  // removes rounding-level excess over the hard bounds
+      st.status = MpcSolveStatus::converged;
+      st.success = true;
+      st.message = "optimal (active-set QP, Goldfarb-Idnani)";
+      break;
+    }
+    case DenseQpStatus::iteration_limit:
+      zsol_ = zstart_;
+      st.status = MpcSolveStatus::iteration_limit;
+      st.message = "QP iteration limit reached: the shifted plan, projected on the bounds, is applied";
+      break;
+    case DenseQpStatus::time_limit:
+      zsol_ = zstart_;
+      st.status = MpcSolveStatus::time_budget;
+      st.message = "time budget reached in the QP: the shifted plan, projected on the bounds, is applied";
+      break;
+    default:
+      zsol_ = zstart_;
+      st.status = MpcSolveStatus::fallback;
+      st.message = "the QP reported its hard constraints infeasible (rounding): the shifted plan, projected, is applied";
+      break;
+  }
 }
 
 Mpc::~Mpc() {
@@ -373,6 +508,7 @@ void Mpc::reset(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eigen::Ref<co
   base_ = F_ * x_;
   R_ = base_;
   have_plan_ = false;
+  if (qp_) qp_->reset_warm_start();
   zsol_.head(nu_) = u_prev_.replicate(Nu_, 1);
   status_ = MpcStatus{};
 }
@@ -433,8 +569,8 @@ double Mpc::cost_and_gradient(const double* z, double* grad) {
         const Eigen::Index r = j * ny_ + b.channel;
         const double v = b.sign * (yhat_(r) - b.value);
         if (v > 0.0) {
-          J += opt_.slack_weight * v * v;
-          w_(r) += opt_.slack_weight * v * b.sign;
+          J += (opt_.slack_weight * v + opt_.slack_linear_weight) * v;
+          w_(r) += (opt_.slack_weight * v + 0.5 * opt_.slack_linear_weight) * b.sign;
         }
       }
     }
@@ -591,7 +727,11 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
     }
   }
   x_solve_ = x_;
-  base_.noalias() = F_ * x_;
+  if (sparse_F_) {
+    base_.noalias() = Fs_ * x_;
+  } else {
+    base_.noalias() = F_ * x_;
+  }
   for (Eigen::Index j = 0; j < Np_; ++j) {
     base_.segment(j * ny_, ny_) += d_;
     R_.segment(j * ny_, ny_) = reference.col(reference.cols() == 1 ? 0 : j);
@@ -625,7 +765,9 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
         st.message = "unconstrained optimum (closed form), all constraints inactive";
       }
     }
-    if (st.status == MpcSolveStatus::not_solved) {
+    if (st.status == MpcSolveStatus::not_solved && qp_) {
+      solve_active_set(t0, st);
+    } else if (st.status == MpcSolveStatus::not_solved) {
       to_solver(zstart_, xs_.data());
       evaluations_ = 0;
       double f = 0.0;
@@ -735,7 +877,11 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
   u_out_ = zsol_.head(m_);
   // The model state follows the applied input: xi(k+1) = A xi(k) + B v(u(k)).
   input_map(zsol_.data(), vstack_);
-  x_.noalias() = model_.A * x_solve_;
+  if (sparse_A_) {
+    x_.noalias() = As_ * x_solve_;
+  } else {
+    x_.noalias() = model_.A * x_solve_;
+  }
   x_.noalias() += model_.B * vstack_.head(nv_);
   u_prev_ = u_out_;
   st.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -15,6 +15,7 @@ MpcStatus = _core.MpcStatus
 _INPUT_MAPS = ("linear", "split_sign")
 _DISTURBANCES = ("constant_output", "none")
 _BOUND_SOLVERS = ("lbfgs", "ccsaq")
+_SOLVERS = ("auto", "active_set", "nlopt")
 
 
 def _model_arrays(model):
@@ -47,10 +48,12 @@ class Mpc:
 
     Minimizes, at each sample, the condensed cost (eq. 4.36 plus input and move weights)
     ``sum_{j=1..Np} |y(k+j) - r(k+j)|^2_Wy + sum_{j=0..Np-1} |u(k+j) - u_target|^2_Wu
-    + sum_{j=0..Nu-1} |du(k+j)|^2_Wdu + slack_weight sum_i (eps_i + eps_i^2)`` under the
+    + sum_{j=0..Nu-1} |du(k+j)|^2_Wdu + sum_{j,i} (slack_weight eps_i(k+j)^2
+    + slack_linear_weight eps_i(k+j))`` under the
     constraints of eq. 4.37: input and input-rate bounds (hard; the first move is counted from the
-    last applied input), output bounds soft (one slack ``eps_i >= 0`` per bounded output, an
-    exact penalty, so the problem is never infeasible). Moves are blocked after ``Nu``.
+    last applied input), output bounds soft (one slack ``eps_i(k+j) >= 0`` per bounded output and
+    sample, squared in the cost, so the problem is never infeasible; a binding bound is exceeded
+    by about its multiplier / (2 slack_weight)). Moves are blocked after ``Nu``.
 
     Parameters
     ----------
@@ -68,16 +71,25 @@ class Mpc:
     u_min, u_max, du_min, du_max, y_min, y_max : float or array_like, optional
         Bounds per channel (None or +-inf: none). ``du_min < 0 < du_max``.
     slack_weight : float
-        Penalty of the output slacks.
+        Penalty of the squared output slacks.
+    slack_linear_weight : float
+        Penalty of the output slacks themselves (default 0): above the multipliers of the binding
+        output bounds it makes the penalty exact (no bound exceeded when it can be met). Solved
+        exactly by ``solver="active_set"``.
     disturbance : {"constant_output", "none"}
         ``"constant_output"``: ``d = y_measured - y_model`` held over the horizon (offset-free
         tracking under constant disturbances and model errors for stable plants).
     time_budget : float
-        Seconds per step for the solver (NLopt maxtime); inf: none.
+        Seconds per step for the solver (NLopt maxtime, the QP's time limit); inf: none.
     max_iterations : int
-        Objective evaluations per step (NLopt maxeval).
+        Objective evaluations per step (NLopt maxeval), or active-set changes of the QP.
     bound_solver : {"lbfgs", "ccsaq"}
         NLopt algorithm when only input bounds apply (SLSQP is used with rate or output bounds).
+    solver : {"auto", "active_set", "nlopt"}
+        ``"active_set"``: the condensed QP solved exactly by the Goldfarb-Idnani dual active-set
+        method (C++ ``DenseQp``; the soft output bounds as slack variables), linear models only;
+        ``"nlopt"``: NLopt as above; ``"auto"``: active_set for linear models, nlopt for
+        ``split_sign``.
     tolerance : float
         Relative tolerance of the solver.
 
@@ -92,7 +104,7 @@ class Mpc:
     def __init__(self, model, Np, Nu, *, wy=None, wu=None, wdu=None, u_target=None, u_min=None,
                  u_max=None, du_min=None, du_max=None, y_min=None, y_max=None, slack_weight=1e4,
                  disturbance="constant_output", time_budget=np.inf, max_iterations=2000,
-                 bound_solver="lbfgs", tolerance=1e-12):
+                 bound_solver="lbfgs", tolerance=1e-12, solver="auto", slack_linear_weight=0.0):
         A, B, C, D, Ts, input_map = _model_arrays(model)
         ny = C.shape[0]
         m = B.shape[1] // 2 if input_map == "split_sign" else B.shape[1]
@@ -108,7 +120,9 @@ class Mpc:
             disturbance=choice(disturbance, _DISTURBANCES, "disturbance"),
             bound_solver=choice(bound_solver, _BOUND_SOLVERS, "bound_solver"),
             time_budget=real(time_budget, "time_budget"),
-            max_iterations=integer(max_iterations, "max_iterations"), tolerance=real(tolerance, "tolerance"))
+            max_iterations=integer(max_iterations, "max_iterations"), tolerance=real(tolerance, "tolerance"),
+            solver=choice(solver, _SOLVERS, "solver"),
+            slack_linear_weight=real(slack_linear_weight, "slack_linear_weight"))
         self.Np, self.Nu = int(Np), int(Nu)
 
     @property

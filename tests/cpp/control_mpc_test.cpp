@@ -12,20 +12,7 @@
 
 #include "fracpp/control/mpc.hpp"
 
-// Counts heap allocations through operator new so the test can assert that step() allocates
-// nothing outside NLopt (whose C code allocates its workspaces with malloc inside nlopt_optimize).
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"
 
 namespace {
 using namespace fracpp::control;
@@ -129,8 +116,9 @@ MpcOptions bounded_options(Eigen::Index m) {
   return o;
 }
 
-// Closed loop on the model with a square-wave reference: step() allocates nothing (operator new
-// not called) while the hard constraints hold and the input is finite.
+// Closed loop on the model with a square-wave reference: step() allocates nothing (neither
+// operator new nor malloc on the QP path; no operator new on NLopt's) while the hard constraints
+// hold and the input is finite.
 TEST(Mpc, StepAllocatesNothingOutsideNloptAndKeepsTheHardConstraints) {
   std::mt19937 gen(3);
   const MpcModel p = random_model(gen, 30, 2, 2);
@@ -144,7 +132,7 @@ TEST(Mpc, StepAllocatesNothingOutsideNloptAndKeepsTheHardConstraints) {
     Mpc mpc(p, o);
     VectorXd x = VectorXd::Zero(30), xn(30), u_last = VectorXd::Zero(2), y(2), r(2);
     int nlopt_calls = 0, qp_calls = 0;
-    const long before = g_allocations.load();
+    const long long before = fracpp_test::allocations(), new_before = fracpp_test::new_calls();
     for (int k = 0; k < 200; ++k) {
       y.noalias() = p.C * x;
       r(0) = (k / 50) % 2 ? 20.0 : -20.0;
@@ -162,7 +150,14 @@ TEST(Mpc, StepAllocatesNothingOutsideNloptAndKeepsTheHardConstraints) {
       }
       u_last = u;
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << "variant " << variant;
+    // NLopt's C code mallocs its work arrays inside nlopt_optimize: only C++ allocations are
+    // absent there; the QP path allocates nothing at all.
+    EXPECT_EQ(fracpp_test::new_calls() - new_before, 0) << "variant " << variant;
+    if (qp) {
+      EXPECT_EQ(fracpp_test::allocations() - before, 0) << "variant " << variant;
+    } else {
+      EXPECT_GT(fracpp_test::allocations() - before, 0) << "variant " << variant << " (the counter sees NLopt's mallocs)";
+    }
     EXPECT_GT(qp ? qp_calls : nlopt_calls, 100) << "variant " << variant;
     EXPECT_EQ(qp ? nlopt_calls : qp_calls, 0) << "variant " << variant;
   }
@@ -342,14 +337,15 @@ TEST(Mpc, SparseModelPathMatchesDenseProductsWithoutAllocating) {
   pd.C = p.C * T.transpose();
   Mpc dense(pd, o);
   VectorXd x = VectorXd::Zero(n), r(2), expected(n);
-  long allocations = 0;
+  long long allocations = 0;
   int qp_steps = 0;
   for (int k = 0; k < 60; ++k) {
     r << ((k / 20) % 2 ? 4.0 : -4.0), 1.0;
     const VectorXd xs = mpc.state();
-    const long before = g_allocations.load();
-    const VectorXd& u = mpc.step(p.C * x, r);
-    allocations += g_allocations.load() - before;
+    const VectorXd y = p.C * x;
+    const long long before = fracpp_test::allocations();
+    const VectorXd& u = mpc.step(y, r);
+    allocations += fracpp_test::allocations() - before;
     qp_steps += mpc.status().active_set;
     EXPECT_TRUE(mpc.status().success) << mpc.status().message;
     const VectorXd ud = dense.step(p.C * x, r);

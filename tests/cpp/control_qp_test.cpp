@@ -11,19 +11,7 @@
 
 #include "fracpp/control/qp.hpp"
 
-// Counts heap allocations through operator new so the test can assert that solve() allocates nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"
 
 namespace {
 using namespace fracpp::control;
@@ -207,13 +195,14 @@ TEST(DenseQp, WarmStartReachesTheSameOptimumWithoutAllocating) {
   DenseQp cold(I.H, I.A, co);
   VectorXd f = I.f;
   const VectorXd df = random_matrix(gen, 20, 1);
-  long warm_iterations = 0, cold_iterations = 0, allocations = 0;
+  long warm_iterations = 0, cold_iterations = 0;
+  long long allocations = 0;
   for (int k = 0; k < 50; ++k) {
     f += 0.05 * df;
-    const long before = g_allocations.load();
+    const long long before = fracpp_test::allocations();
     const DenseQpResult& rw = warm.solve(f, I.b, I.lb, I.ub);
     const DenseQpResult& rc = cold.solve(f, I.b, I.lb, I.ub);
-    allocations += g_allocations.load() - before;
+    allocations += fracpp_test::allocations() - before;
     expect_kkt(I.H, f, I.A, I.b, I.lb, I.ub, rw);
     expect_kkt(I.H, f, I.A, I.b, I.lb, I.ub, rc);
     EXPECT_LE((rw.x - rc.x).cwiseAbs().maxCoeff(), 1e-9);
@@ -234,8 +223,8 @@ TEST(DenseQp, AnyWarmStartListIsSafe) {
     DenseQp qp(I.H, I.A);
     const DenseQpResult& cold = qp.solve(I.f, I.b, I.lb, I.ub);
     ASSERT_TRUE(cold.success);
-    // Eigen copies (malloc): a std::vector copy's inlined operator new/free pair trips GCC's
-    // mismatched-new-delete check against the counting operators above.
+    // An Eigen copy of the active set (a std::vector copy's inlined new/free pair once tripped
+    // GCC's mismatched-new-delete check against counting operators).
     const Eigen::VectorXi optimal_set =
         Eigen::Map<const Eigen::VectorXi>(cold.active.data(), static_cast<Eigen::Index>(cold.active.size()));
     const VectorXd x_cold = cold.x;

@@ -719,7 +719,8 @@ const Eigen::VectorXd& Mpc::step(const Eigen::Ref<const Eigen::VectorXd>& y_meas
   if (opt_.disturbance == MpcDisturbance::constant_output) {
     if (y_measured.allFinite()) {
       // y_model(k) = C xi(k) + D v(u(k-1)): the input held until the measurement.
-      d_ = y_measured - model_.C * x_;
+      d_ = y_measured;
+      d_.noalias() -= model_.C * x_;  // (y - C x would evaluate the product into a temporary)
       input_map(u_prev_.data(), vstack_);
       d_.noalias() -= model_.D * vstack_.head(nv_);
     } else {

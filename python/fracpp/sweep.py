@@ -322,7 +322,7 @@ def map(fn, cases, client=None, address=None, chunk=None, seed=None, progress=Tr
     -------
     SweepResult
         ``.table`` (pandas DataFrame: parameters, outputs, ``ok``, ``error``; one row per case in
-        the order of ``cases``), ``.to_numpy()`` (record array).
+        the order of ``cases``; a numpy record array when pandas is absent), ``.to_numpy()``.
 
     Raises
     ------
@@ -412,9 +412,10 @@ class SweepResult:
 
     @property
     def table(self):
-        """pandas DataFrame, one row per case (index: the case number); None without pandas."""
+        """pandas DataFrame, one row per case (index: the case number); without pandas, the
+        record array of :meth:`to_numpy`."""
         if _pd is None:
-            return None
+            return self.to_numpy()
         cols = self._columns()
         df = _pd.DataFrame({k: _pd.Series(v, dtype=object) if _is_object(v) else v for k, v in cols.items()})
         df.index.name = "case"

@@ -54,6 +54,16 @@ def test_grid_on_two_workers_is_bit_identical_to_the_serial_loop(client):
     assert rec["ok"].all()
 
 
+def test_record_array_without_pandas(client, monkeypatch):
+    res = sweep.map(ml_value, {"alpha": [1.0, 2.5], "x": [0.0, 1.0]}, client=client, progress=False)
+    monkeypatch.setattr(sweep, "_pd", None)
+    rec = res.table
+    assert isinstance(rec, np.recarray) and rec.dtype.names == ("alpha", "x", "value", "ok", "error")
+    np.testing.assert_array_equal(rec["ok"], [True, True, False, False])
+    np.testing.assert_allclose(rec["value"][:2], [1.0, np.exp(-1.0)], rtol=1e-14)
+    assert np.isnan(rec["value"][2:]).all() and rec["error"][3].startswith("ValueError: ")
+
+
 def test_integer_order_case_matches_the_closed_form(client):
     res = sweep.map(step_metrics, [{"K": 2.0, "T": 3.0, "alpha": 1.0}], client=client, progress=False)
     y_end = 2.0 * (1.0 - np.exp(-T_GRID[-1] / 3.0))
@@ -159,7 +169,7 @@ def test_progress_false_prints_nothing_and_true_reports(client, capfd):
     assert out == "" and err == ""
     sweep.map(ml_value, {"alpha": [1.0], "x": [1.0]}, client=client, progress=True)
     out, err = capfd.readouterr()
-    assert "1/1" in out + err
+    assert "1/1" in out + err and f"dashboard {client.dashboard_link}" in err
 
 
 @pytest.mark.parametrize("kwargs, match", [

@@ -19,7 +19,6 @@ import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-import distributed
 import numpy as np
 
 import fracpp

@@ -210,25 +210,19 @@ const DenseQpResult& DenseQp::solve(const Eigen::Ref<const Eigen::VectorXd>& f,
     // Step 1: a violated constraint p (of the previous active set first, when warm).
     int p = -1;
     double worst = 0.0;
-    if (opt_.warm_start) {
-      for (int k : previous_) {
-        if (is_active_[static_cast<std::size_t>(k)]) continue;
-        const double v = violation(k);
-        if (v > worst) {
-          worst = v;
-          p = k;
-        }
+    auto consider = [&](int k) {
+      if (is_active_[static_cast<std::size_t>(k)]) return;
+      const double v = violation(k);
+      if (v > worst) {
+        worst = v;
+        p = k;
       }
+    };
+    if (opt_.warm_start) {
+      for (int k : previous_) consider(k);
     }
     if (p < 0) {
-      for (int k = 0; k < total; ++k) {
-        if (is_active_[static_cast<std::size_t>(k)]) continue;
-        const double v = violation(k);
-        if (v > worst) {
-          worst = v;
-          p = k;
-        }
-      }
+      for (int k = 0; k < total; ++k) consider(k);
     }
     if (p < 0) {
       res.status = DenseQpStatus::optimal;

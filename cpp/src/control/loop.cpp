@@ -598,25 +598,34 @@ LoopStability FeedbackLoop::stability() const {
 namespace {
 // K of FeedbackLoop::step_response()'s delay-free pieces.
 constexpr int kSeriesPieces = 6;
-}  // namespace
 
-LoopResponse FeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>& t, LoopSignal signal, int nodes,
-                                         double tol) const {
+// The arguments shared by the SISO and MIMO step responses.
+void validate_step_arguments(const Eigen::Ref<const Eigen::VectorXd>& t, int nodes, double tol) {
   validate_times(t);
-  require_proper("step_response");
   if (nodes < 0 || nodes > 2000) {
     throw std::invalid_argument("nodes must be in [0, 2000] (0: default), got " + std::to_string(nodes));
   }
   require_positive(tol, "tol");
+}
+
+// True for a loop proven stable; otherwise *message says why there is no bounded step response.
+template <class Stability>
+bool stable_for_step(const Stability& st, std::string* message) {
+  if (st.success && st.stable) return true;
+  *message = st.success ? "the closed loop is unstable (" + st.message + "): no bounded step response"
+                        : "closed-loop stability undecided: " + st.message;
+  return false;
+}
+}  // namespace
+
+LoopResponse FeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>& t, LoopSignal signal, int nodes,
+                                         double tol) const {
+  validate_step_arguments(t, nodes, tol);
+  require_proper("step_response");
   LoopResponse r;
   r.signal = signal;
   r.time = t;
-  const LoopStability st = stability();
-  if (!st.success || !st.stable) {
-    r.message = st.success ? "the closed loop is unstable (" + st.message + "): no bounded step response"
-                           : "closed-loop stability undecided: " + st.message;
-    return r;
-  }
+  if (!stable_for_step(stability(), &r.message)) return r;
   const double gdelay = fracpp::delay(plant_), cdelay = controller_delay(controller_);
   const Siso g0 = without_delay(plant_);
   const std::optional<Siso> c0 = std::holds_alternative<Siso>(controller_)
@@ -976,20 +985,11 @@ MimoStability MimoFeedbackLoop::stability() const {
 
 MimoLoopResponse MimoFeedbackLoop::step_response(const Eigen::Ref<const Eigen::VectorXd>& t, LoopSignal signal,
                                                  int nodes, double tol) const {
-  validate_times(t);
-  if (nodes < 0 || nodes > 2000) {
-    throw std::invalid_argument("nodes must be in [0, 2000] (0: default), got " + std::to_string(nodes));
-  }
-  require_positive(tol, "tol");
+  validate_step_arguments(t, nodes, tol);
   MimoLoopResponse r;
   r.signal = signal;
   r.time = t;
-  const MimoStability st = stability();
-  if (!st.success || !st.stable) {
-    r.message = st.success ? "the closed loop is unstable (" + st.message + "): no bounded step response"
-                           : "closed-loop stability undecided: " + st.message;
-    return r;
-  }
+  if (!stable_for_step(stability(), &r.message)) return r;
   const Eigen::Index n = n_, m = t.size();
   r.outputs.setZero(n * n, m);
   r.inputs.setZero(n * n, m);

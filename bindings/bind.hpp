@@ -28,4 +28,7 @@ void bind_control_rules(pybind11::module_& m);
 void bind_control_mimo(pybind11::module_& m);
 void bind_control_mpc_model(pybind11::module_& m);
 void bind_control_mpc(pybind11::module_& m);
+void bind_control_esc(pybind11::module_& m);
+void bind_control_linearize(pybind11::module_& m);
+void bind_control_ilc(pybind11::module_& m);
 }  // namespace fracpp::bindings

@@ -39,4 +39,7 @@ PYBIND11_MODULE(_core, m) {
   fracpp::bindings::bind_control_mimo(m);
   fracpp::bindings::bind_control_mpc_model(m);
   fracpp::bindings::bind_control_mpc(m);
+  fracpp::bindings::bind_control_esc(m);
+  fracpp::bindings::bind_control_linearize(m);
+  fracpp::bindings::bind_control_ilc(m);
 }

@@ -1,0 +1,7 @@
+#include "bind.hpp"
+
+namespace fracpp::bindings {
+
+void bind_control_linearize(pybind11::module_& /*m*/) {}
+
+}  // namespace fracpp::bindings

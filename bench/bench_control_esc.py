@@ -21,7 +21,8 @@ the actuator, and the load power within 2 % of the moving optimum under the drif
 
 Figures under --out: esc_power.png / esc_capacitance.png (like figs. 5.50-5.51: power and C
 versus time for all controllers, seed 0), esc_recipe.png (fig. 5.46), esc_sweep.png (fig. 5.47:
-load power versus C for several recipes, 10 pF steps), and esc_table.csv.
+load power versus C for several recipes, 10 pF steps), and esc_table.csv. Last, the FO block's
+cost per update over a 3-hour run at 100 Hz (the bounded-memory R-L operator keeps it constant).
 """
 from __future__ import annotations
 
@@ -127,13 +128,33 @@ def figures(out, runs, opts):
     return p, recipes, c
 
 
+def cost_per_update():
+    """The FO block's per-sample cost and memory over a 3-hour run at 100 Hz (constant cost)."""
+    n = 1_080_000
+    y = np.full(n, 900.0)
+    esc = fc.SlidingModeEsc(dt=DT, q=0.5, **FO, u0=400.0, u_min=100.0, u_max=2000.0)
+    t0 = time.perf_counter()
+    esc.run(y[: n // 10])
+    first = (time.perf_counter() - t0) / (n // 10)
+    esc.reset()
+    t0 = time.perf_counter()
+    esc.run(y)
+    whole = (time.perf_counter() - t0) / n
+    print(f"FO SM-ESC update(): {1e9 * whole:.0f} ns/sample over {n} samples (3 h at 100 Hz), "
+          f"{1e9 * first:.0f} ns/sample over the first 18 min; {esc.n_modes} exponential modes + 16 exact "
+          "intervals of memory")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out/esc")
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--duration", type=float, default=30.0)
     ap.add_argument("--c-initial", type=float, default=400.0, help="capacitance at t = 0 (pF)")
+    ap.add_argument("--y-r0", type=float, default=FO["y_r0"],
+                    help="y_r(0) of the SM-ESC (W); it sets the side of the first move (tau(0) = y(0) - y_r0)")
     args = ap.parse_args()
+    FO["y_r0"] = args.y_r0
     os.makedirs(args.out, exist_ok=True)
     opts = fc.PlasmaCaseOptions(dt=DT, c_initial=args.c_initial)
     print(f"ESC on the plasma matching case: {args.seeds} seeds x {args.duration:g} s, dt = {DT} s, "
@@ -172,7 +193,8 @@ def main():
     print(f"({len(table) * args.seeds} closed loops of {int(args.duration / DT)} samples in {elapsed:.1f} s, "
           "the moving optimum searched at every sample)")
     fo = np.array([m["reach"] for m in table["FO SM-ESC (q=0.5)"]])
-    fo_max = np.nanmax([m["max"] for m in table["FO SM-ESC (q=0.5)"]])
+    fo_errs = np.array([m["max"] for m in table["FO SM-ESC (q=0.5)"]], dtype=float)
+    fo_max = np.nanmax(fo_errs) if np.any(np.isfinite(fo_errs)) else np.inf
     print(f"target FO SM-ESC reaches within 2 s: {'met' if np.all(fo <= 2.0) else 'NOT met'} "
           f"(worst {fo.max():.2f} s); keeps within 2 %: {'met' if fo_max <= 2.0 else 'NOT met'} "
           f"(worst {fo_max:.2f} %)")
@@ -183,6 +205,7 @@ def main():
     for row, rec in zip(p, recipes):
         print(f"  T={rec[0]:5.1f} P={rec[1]:5.1f} G={rec[2]:4.1f}: C* = {c[np.argmax(row)]:6.1f}, "
               f"P* = {row.max():7.2f}")
+    cost_per_update()
     print(f"figures and table written to {args.out}")
 
 

@@ -101,8 +101,8 @@ TEST(LinearizedModel, PendulumClosedLoopIsTheLinearMittagLefflerResponse) {
     const double exact = V(0, 0) * c(0) * e1 + V(0, 1) * c(1) * e2;
     worst = std::max(worst, std::abs(y(0) - exact));
   }
-  // The product-integration rule's error near t = 0 (the solution behaves like t^alpha there).
-  EXPECT_LT(worst, 2e-3);
+  // The product-integration rule's error at dt = 1e-3 (the solution behaves like t^alpha at 0).
+  EXPECT_LT(worst, 2e-5);
 }
 
 // Eq. 3.90: D^alpha x1 = -x2, D^alpha x2 = x1 - 2 sin(x1 + x2 + 0.5) + x2^2 + u; with the text's

@@ -50,8 +50,8 @@ def test_closed_loop_matches_the_linear_mittag_leffler_response():
     c = np.linalg.solve([[1, 1], [-1, -2]], [0.5, 0.0])
     exact = [c[0] * ml_mpmath(-tk ** alpha, alpha) + c[1] * ml_mpmath(-2 * tk ** alpha, alpha) for tk in t[::20]]
     tt, y = resp
-    # The stepper's product-integration error (the solution behaves like t^alpha at 0).
-    np.testing.assert_allclose(y[0, ::20], exact, atol=3e-3)
+    # The stepper's product-integration error at dt = 0.005 (measured 7e-6).
+    np.testing.assert_allclose(y[0, ::20], exact, atol=5e-5)
     assert resp.states.shape == (2, t.size)
 
 
@@ -138,7 +138,8 @@ def test_linearized_chuck_heater_transient_is_the_linear_fo_response():
     plant = identify.chuck_heater(dt=dt, u0=lin.input(v[0]))
     y = np.r_[plant.output, plant.run(lin.input(v[1:]))]
     ref = gl_response(v[1:], v[0], dt)
-    # First-order GL against the product-integration stepper: within 1 % of the largest step.
+    # GL (first order) against the stepper, which ramps each input change over dt / 10: measured
+    # 0.07-0.13 (GL with 10 or 40 sub-steps); 1 % of the largest step is the bound.
     assert np.max(np.abs(y - ref)) < 0.7
     # Without the linearizing control the same power command misses by the curvature of eq. 5.9.
     y_raw = np.r_[identify.chuck_heater(dt=dt, u0=(v[0] + 10) / 2).output, identify.chuck_heater(

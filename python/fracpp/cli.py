@@ -8,6 +8,8 @@
     fracpp lab ambient|step|relay [--port P] ...  experiments, recorded under --out
     fracpp mpc-study [--mode simulation|emulator]  section 5.6: FO MPC, integer MPC and PI on the
                                                   Peltier models; table and figures under --out
+    fracpp linearization-study [--out DIR]        section 5.5: feedback linearization of the
+                                                  chuck heater; table and figures under --out
 
 ``--port emulator`` runs any lab command against a freshly started emulator (``--lockstep``: in
 this process, its clock in lockstep with the host). Times are device seconds, outputs PWM
@@ -389,6 +391,11 @@ def _parser():
     mp.add_argument("--extended", action="store_true",
                     help="also the FO MPC on Oustaloup's realization (eq. 4.38)")
 
+    lin = sub.add_parser("linearization-study", formatter_class=_Formatter,
+                         help="section 5.5: FO feedback linearization of the chuck heater against "
+                              "Jacobian and gain compensations, and the closed loops")
+    lin.add_argument("--out", default="out/linearization", help="folder for the table and figures")
+
     labp = sub.add_parser("lab", formatter_class=_Formatter,
                           help="the Peltier board and its emulator")
     lsub = labp.add_subparsers(dest="lab_command", required=True)
@@ -492,6 +499,15 @@ def _mpc_study(args):
     return 0 if all(run.success for run in study.runs) else 1
 
 
+def _linearization_study(args):
+    from .control import run_linearization_study
+
+    study = run_linearization_study(args.out)
+    print(study.table_markdown())
+    print(f"files under {args.out}: {len(study.files)}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code (0 ok, 1 a failed experiment or an
     operational error, printed as one line on stderr, 2 a usage error, 130 Ctrl-C)."""
@@ -516,6 +532,8 @@ def main(argv: list[str] | None = None) -> int:
                 return 0
             if args.command == "mpc-study":
                 return _mpc_study(args)
+            if args.command == "linearization-study":
+                return _linearization_study(args)
             handlers = {"diagnose": _diagnose, "ambient": _ambient, "step": _step,
                         "relay": _relay}
             return handlers[args.lab_command](args)

@@ -191,10 +191,17 @@ def test_compensated_loops_track_set_points_with_saturation():
     assert fl.metrics[0].iae == pytest.approx((getattr(np, "trapezoid", None) or np.trapz)(e, fl.time[:800]), rel=1e-9)
 
 
-def test_study_writes_figures_and_table(tmp_path):
-    study = control.run_linearization_study(tmp_path, hold=300.0)
+def test_study_cli_writes_figures_and_table(tmp_path, capsys):
+    from fracpp.cli import main
+
+    assert main(["linearization-study", "--out", str(tmp_path)]) == 0
     for name in ("yv_maps.png", "linearized_response.png", "closed_loop.png", "report.md"):
         assert (tmp_path / name).stat().st_size > 0
-    rows = {r["method"]: r for r in study.static}
-    assert rows["feedback linearization (model, eq. 5.9 inverted)"]["max_deviation"] < 1e-6
-    assert "| set point |" in (tmp_path / "report.md").read_text()
+    report = (tmp_path / "report.md").read_text()
+    assert "| set point |" in report and "| compensation |" in capsys.readouterr().out
+    rows = {line.split("|")[1].strip(): float(line.split("|")[2]) for line in report.splitlines()
+            if line.startswith("| feedback") or line.startswith("| Jacobian")}
+    assert rows["feedback linearization (model, eq. 5.9 inverted)"] < 1e-3
+    # The tangent at u0 = 50 (y0 = 130, slope 2): u = 50 + (v - 130) / 2 gives
+    # y - v = -0.016 (u - 50)^2, largest at u = 0 (v = 30): 40 of the range 200, i.e. 20 %.
+    assert rows["Jacobian linearization at u0 = 50 %"] == pytest.approx(20.0, abs=1e-3)

@@ -184,6 +184,17 @@ TEST(Linearize, BadInputIsRefused) {
   const LinearizingControl lc = input_output_linearize(s, VectorXd::Zero(2), MatrixXd(2, 0));
   EXPECT_THROW(lc.evaluate(nan_x, VectorXd::Zero(1)), std::invalid_argument);
   EXPECT_THROW(lc.evaluate(VectorXd::Zero(3), VectorXd::Zero(1)), std::invalid_argument);
+  // A process model whose output is NaN somewhere: a clear error at that point, not a NaN control.
+  AffineFoSystem n = pendulum(0.6);
+  n.f = [](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> out) {
+    out(0) = x(1);
+    out(1) = x(0) > 2.0 ? std::nan("") : -std::sin(x(0));
+  };
+  const LinearizingControl ln = input_output_linearize(n, VectorXd::Zero(2), box_points(1.0, 3));
+  EXPECT_NE(domain_message([&] { ln.evaluate((VectorXd(2) << 3.0, 0.0).finished(), VectorXd::Zero(1)); })
+                .find("not finite"),
+            std::string::npos);
+  EXPECT_THROW(input_output_linearize(n, VectorXd::Zero(2), box_points(3.0, 3)), std::invalid_argument);
   // cos x1 = -2 never happens; E(x) = 0 where the input matrix vanishes: pi is outside the region.
   AffineFoSystem q = pendulum(0.6);
   q.g = [](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<MatrixXd> out) { out << 0.0, 1.0 + std::cos(x(0)); };
@@ -238,7 +249,8 @@ TEST(CompensatedFoPi, UpdateDoesNotAllocate) {
   o.u_max = 100.0;
   CompensatedFoPi b(fopi(0.5, 0.05, 0.9), o, [](double r) { return 3.6 - 0.032 * std::max(0.0, r) / 2.0; });
   const LinearizingControl lc = input_output_linearize(pendulum(0.8), VectorXd::Zero(2), MatrixXd(2, 0));
-  VectorXd x(2), v(1), u(1);
+  const LinearizingControl ls = input_state_linearize(chuck_heater_system(), VectorXd::Constant(1, 50.0), MatrixXd(1, 0));
+  VectorXd x(2), v(1), u(1), xs = VectorXd::Constant(1, 70.0);
   x << 0.3, -0.2;
   v << 1.0;
   const long long before = fracpp_test::allocations();
@@ -246,6 +258,8 @@ TEST(CompensatedFoPi, UpdateDoesNotAllocate) {
   for (int k = 0; k < 200; ++k) {
     sum += a.update(50.0, 10.0 + 0.1 * k) + b.update(50.0, 10.0 + 0.1 * k);
     lc.evaluate(x, v, u);
+    sum += u(0);
+    ls.evaluate(xs, v, u);
     sum += u(0);
   }
   EXPECT_EQ(fracpp_test::allocations(), before);

@@ -92,6 +92,12 @@ def test_bad_input():
                                    alpha=0.5, n_states=2)
     with pytest.raises(ValueError, match="f must return shape"):
         control.feedback_linearize(bad, [0, 0])
+    nan_f = control.affine_fo_system(f=lambda x: [x[1], np.nan if x[0] > 2 else -np.sin(x[0])],
+                                     g=lambda x: [0.0, 1.0], h=lambda x: [x[0]], alpha=0.5, n_states=2)
+    with pytest.raises(ValueError, match="must be finite at x"):
+        control.feedback_linearize(nan_f, [0, 0], points=[[3.0, 0.0]])
+    with pytest.raises(ValueError, match="not finite at x"):
+        control.feedback_linearize(nan_f, [0, 0]).evaluate([3.0, 0.0], [0.0])
     with pytest.raises(ValueError, match="not strictly monotone"):
         control.static_inverse(lambda u: (-0.016 * u + 3.6) * u, 0.0, 150.0)
     with pytest.raises(ValueError, match="compensation"):

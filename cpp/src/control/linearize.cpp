@@ -169,6 +169,10 @@ void LinearizingControl::compute(const Eigen::Ref<const Eigen::VectorXd>& x) con
   const AffineFoSystem& s = *system_;
   s.f(x, fx_);
   s.g(x, gx_);
+  if (!fx_.allFinite() || !gx_.allFinite()) {
+    throw std::domain_error("f(x) or G(x) is not finite at x = " + point_string(x) +
+                            ": the process model gives no linearizing control there");
+  }
   if (kind_ == LinearizationKind::input_state) {
     // G^+ = (G^T G)^-1 G^T: exact for a matched system (the right-hand side lies in range G).
     m_.noalias() = gx_.transpose() * gx_;

@@ -109,7 +109,8 @@ std::string to_string(LinearizationKind kind);
 /// y = C z_lin + y_offset, on the first `linear_dimension()` coordinates of z; the remaining
 /// n - linear_dimension() coordinates (input-output with sum r_j < n) are the internal dynamics,
 /// which the construction does not linearize (their stability is the user's to check, as the
-/// text says). evaluate(), s(), sigma() and transform() do not allocate.
+/// text says). evaluate(x, v, u) does not allocate (the system's maps must not either); a
+/// non-finite f(x) or G(x) throws std::domain_error naming x.
 class LinearizingControl {
  public:
   LinearizationKind kind() const { return kind_; }

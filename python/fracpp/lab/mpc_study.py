@@ -657,7 +657,7 @@ def _moving_average(y, width):
 
 
 def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=150.0,
-                   baseline=2.0, period=TS, smooth=0.0):
+                   baseline=2.0, period=TS, smooth=0.0, load=None):
     """Run ``controller`` (``step(y, r) -> u``, on deviations from rest) on ``platform``.
 
     ``baseline`` seconds at rest give the outputs at rest ``y0``; then at every tick the
@@ -669,6 +669,11 @@ def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=1
     long (sensor noise of 0.03 degC is near the 2 % band of the 2 degC step), the records keep
     the raw readings.
 
+    ``reference`` is two temperatures, or a schedule ``reference(t) -> (2,)`` of the seconds
+    since the controller's first tick (then no metrics here: a schedule has several steps).
+    ``load(t) -> (2,)``, optional: a load disturbance, PWM counts added at the plant's input to
+    what the controller asked for (the controller does not see it; the records show the sum).
+
     Returns
     -------
     StudyRun
@@ -678,7 +683,8 @@ def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=1
     n1 = int(round(duration / period))
     if n1 < 2:
         raise ValueError(f"duration must be at least 2 periods, got {duration}")
-    ref = np.asarray(reference, dtype=float).reshape(2)
+    schedule = reference if callable(reference) else None
+    ref = np.asarray(reference(0.0) if schedule else reference, dtype=float).reshape(2)
     controller.reset()
     ks, ys, us, rs, st, statuses = [], [], [], [], [], {}
     u = np.zeros(2)
@@ -687,7 +693,8 @@ def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=1
     try:
         for k in platform.ticks(n0 + n1):
             platform.tag = "baseline" if k < n0 else name
-            y, applied = platform.exchange(u)
+            d = np.zeros(2) if load is None or k <= n0 else np.asarray(load((k - n0) * period))
+            y, applied = platform.exchange(np.clip(u + d, -U_LIMIT, U_LIMIT))
             ks.append(k)
             ys.append(y)
             us.append(applied)
@@ -698,6 +705,8 @@ def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=1
             if y0 is None:
                 base = np.array(ys[:-1])
                 y0 = np.nanmean(base, axis=0) if base.size else y
+            if schedule is not None:
+                ref = np.asarray(schedule((k - n0) * period), dtype=float).reshape(2)
             rs.append(ref)
             u = np.asarray(controller.step(y - y0, ref - y0), dtype=float)
             s = getattr(controller, "status", None)
@@ -719,7 +728,7 @@ def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=1
     run = StudyRun(name, platform.name, error is None, "", t, rs, ys, us, np.asarray(st), y0,
                    error=error, status_counts=statuses)
     on = t >= 0
-    if error is None and np.count_nonzero(on) >= 2:
+    if error is None and schedule is None and np.count_nonzero(on) >= 2:
         # the input applied over [t_k, t_{k+1}) is the one of tick k + 1's record
         u_held = np.vstack([us[on][1:], us[on][-1:]])
         width = int(round(smooth / period))

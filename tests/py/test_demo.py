@@ -63,7 +63,7 @@ def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
         assert abs(x.G) == pytest.approx(abs(g), rel=rel)
         assert abs(math.degrees(cmath.phase(x.G / g))) < 1.5
     md = res.report_md.read_text()
-    assert "| y0 <- u1 |" in md and "Relative gain array" in md
+    assert "| y1 <- u1 |" in md and "K (degC/count)" in md
     assert res.report_html.read_text().startswith("<!DOCTYPE html>")
     for f in res.figures:
         assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -36,3 +36,10 @@ __all__ = ["connect", "find_ports", "Board", "Channel", "NoPortError", "ClockRat
            "fit_integer_models", "IntegerFit", "decentralized_pi", "DecentralizedPi",
            "SimulatedPlatform", "BoardPlatform", "TS", "AMBIENT_C", "REFERENCE_C", "U_LIMIT",
            "COOLING", "HEATING"]
+from .validation import ValidationResult, fit_percent, validate_model, validate_record  # noqa: F401,E402
+from .design import ControllerDesign, DesignResult, design_controllers  # noqa: F401,E402
+from .closed_loop import ClosedLoopRun, RunsResult, Scenario, run_closed_loop, run_controllers  # noqa: F401,E402,E501
+
+__all__ += ["ValidationResult", "fit_percent", "validate_model", "validate_record",
+            "ControllerDesign", "DesignResult", "design_controllers", "ClosedLoopRun", "RunsResult",
+            "Scenario", "run_closed_loop", "run_controllers"]

@@ -1,10 +1,12 @@
 """A small report writer: the same content as ``report.md`` and a self-contained ``report.html``.
 
 Content is a list of blocks: ``("h1"|"h2"|"p"|"code", text)``, ``("table", header, rows)``,
-``("image", path, caption)``. Image paths are written relative to the report folder.
+``("image", path, caption)``. Image paths are written relative to the report folder in the
+Markdown; the HTML embeds the PNGs (base64 data URIs), so the page is one file.
 """
 from __future__ import annotations
 
+import base64
 import cmath
 import html
 import math
@@ -93,7 +95,7 @@ class Report:
                 out += ["<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>" for r in b[2]]
                 out.append("</table>")
             elif kind == "image":
-                out.append(f"<figure><img src=\"{e(_rel(b[1], folder))}\" alt=\"{e(b[2])}\">"
+                out.append(f"<figure><img src=\"{_data_uri(b[1], folder)}\" alt=\"{e(b[2])}\">"
                            f"<figcaption>{e(b[2])}</figcaption></figure>")
         out.append("</body></html>")
         return "\n".join(out)
@@ -115,3 +117,12 @@ def _rel(path, folder):
         return str(path.resolve().relative_to(pathlib.Path(folder).resolve()))
     except ValueError:
         return str(path)
+
+
+def _data_uri(path, folder):
+    """A PNG as a ``data:`` URI (the relative path if the file cannot be read)."""
+    try:
+        data = pathlib.Path(path).read_bytes()
+    except OSError:
+        return html.escape(_rel(path, folder))
+    return "data:image/png;base64," + base64.b64encode(data).decode("ascii")

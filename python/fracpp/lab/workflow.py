@@ -4,11 +4,16 @@ Steps (numbers of section 7.1): (1) an ambient/steady-state check; (4)-(5) biase
 tests on every input/output pair (the FO-integrator relay included), FOPDT models of all four
 elements (section 3.3.3), the static and frequency-dependent RGA with a pairing (4.2.5); then a
 decoupler design (4.2, eq. 4.14 with the delays of eq. 4.20) with its properness verdict
-(eq. 4.16). Everything runs through the serial protocol; the report goes to ``report.md`` and
-``report.html`` with PNG figures.
+(eq. 4.16). Then the identified model is validated on a fresh record (fit percentage per
+output), four controllers are designed from it (decoupled FO-PI, SIMC PI, FO MPC, integer MPC)
+and run in closed loop on the platform at Ts = 0.2 s. Everything runs through the serial
+protocol. Each step returns a result object (:attr:`WorkflowResult.steps`) and the report
+(``report.md`` and a self-contained ``report.html``) is built from those alone
+(:func:`build_report`, one function per part in :mod:`fracpp.lab.workflow_report`).
 """
 from __future__ import annotations
 
+import json
 import pathlib
 import time
 from dataclasses import dataclass, field
@@ -17,11 +22,18 @@ import numpy as np
 
 from ..identify import fit_fopdt, fopdt_from_relays
 from ..identify.mimo import relay_runs
+from .closed_loop import Scenario, run_controllers
+from .design import CONTROLLERS, choose_decoupler, design_controllers, model_to_dict
 from .experiments import ambient_check
 from .report import Report, phase_deg
+from .validation import validate_model
+from .workflow_report import (_step_horizon, prose, report_ambient, report_design,
+                              report_identification, report_link, report_pairing, report_runs,
+                              report_validation)
 
 __all__ = ["WorkflowResult", "platform_workflow", "true_elements", "sensed_response",
-           "DEFAULT_RELAY"]
+           "DEFAULT_RELAY", "AmbientStep", "IdentificationStep", "LinkStep", "ambient_step",
+           "identification_step", "build_report", "TITLE"]
 
 #: Relay settings on the Peltier platform (PWM counts, device s). The operating point u0 and
 #: every relay level stay in the heating branch (u <= 0, eq. 5.14), where the emulated plate is
@@ -128,7 +140,115 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
 
 
 @dataclass
+class AmbientStep:
+    """Workflow step 1: the ambient check and the board it ran on.
+
+    Attributes
+    ----------
+    check : ExperimentResult
+        :func:`fracpp.lab.ambient_check`'s result.
+    firmware, board_id, where : str
+        The board's firmware and id, and the emulator's command line or the port.
+    speed : float
+        Device time factor.
+    """
+
+    check: object
+    firmware: str
+    board_id: str
+    where: str
+    speed: float
+
+    @property
+    def success(self):
+        return bool(self.check.success)
+
+
+@dataclass
+class IdentificationStep:
+    """Workflow step 2: the elements, the RGA and pairing, and the decoupler verdict.
+
+    Attributes
+    ----------
+    identification : MimoIdentification
+    truth : TfMatrix or None
+        The emulator's true heating-branch elements (:func:`true_elements`).
+    sensor : dict or None
+        The emulated sensor's filter and latency (``true_model()['sensor']``).
+    relay : dict
+        The relay settings used.
+    period : float
+        Sample period of the relay loops (device s).
+    points : list
+        The measured frequency points next to the true element (:func:`_points_rows`).
+    nyquist : list of dict
+        Per element: ``label``, ``omega``, ``identified`` and ``true`` (sensed) responses on
+        ``omega`` and the measured ``points`` ``(kind, G)``.
+    true_rga : float or None
+        lambda11 of the true elements.
+    true_frequency_rga : ndarray or None
+        |lambda11(j omega)| of the true elements on the identification's omega.
+    decouplers : dict
+        Verdict per design ("simplified", "inverted", and on the true elements): ``proper``,
+        ``causal``, ``message`` as text.
+    decoupler_designs : dict
+        The Decoupler objects designed on the identified model (method -> Decoupler).
+    decoupled : dict or None
+        The decoupler the controllers use: ``name``, ``note``, ``elements`` (text), and unit-step
+        responses ``time``, ``P`` and ``Q = P D`` (n, n, N).
+    """
+
+    identification: object
+    truth: object
+    sensor: object
+    relay: dict
+    period: float
+    points: list = field(default_factory=list)
+    nyquist: list = field(default_factory=list)
+    true_rga: object = None
+    true_frequency_rga: object = None
+    decouplers: dict = field(default_factory=dict)
+    decoupled: object = None
+    decoupler_designs: dict = field(default_factory=dict)
+
+    @property
+    def success(self):
+        return bool(self.identification.success)
+
+
+@dataclass
+class LinkStep:
+    """The link's counters over the workflow: device and wall seconds, ``board.stats()``."""
+
+    device_seconds: float
+    wall_seconds: float
+    stats: dict
+
+
+@dataclass
 class WorkflowResult:
+    """The whole workflow (:func:`platform_workflow`): one result per step, and the report.
+
+    Attributes
+    ----------
+    success : bool
+        Every step that ran succeeded.
+    message : str
+    ambient : ExperimentResult
+        The ambient check (``steps['ambient'].check``).
+    identification : MimoIdentification
+    decouplers : dict
+        The Decoupler objects designed on the identified model (method -> Decoupler).
+    true_model : TfMatrix or None
+    report_md, report_html : pathlib.Path or None
+    figures : list of pathlib.Path
+    wall_seconds, device_seconds : float
+    steps : dict
+        ``ambient`` (AmbientStep), ``identification`` (IdentificationStep), ``validation``
+        (ValidationResult), ``design`` (DesignResult), ``runs`` (RunsResult), ``link``
+        (LinkStep): those that ran.
+    """
+
     success: bool
     message: str
     ambient: object
@@ -140,6 +260,19 @@ class WorkflowResult:
     figures: list = field(default_factory=list)
     wall_seconds: float = 0.0
     device_seconds: float = 0.0
+    steps: dict = field(default_factory=dict)
+
+    @property
+    def validation(self):
+        return self.steps.get("validation")
+
+    @property
+    def design(self):
+        return self.steps.get("design")
+
+    @property
+    def runs(self):
+        return self.steps.get("runs")
 
 
 def true_elements(true_model, outputs, inputs, direction="heating"):
@@ -170,7 +303,7 @@ def true_elements(true_model, outputs, inputs, direction="heating"):
                 row.append(Fotf([K], [0.0], [T, 1.0], [a, 0.0]))
             rows.append(row)
         return TfMatrix(rows, inputs=[f"u{j + 1}" for j in inputs],
-                        outputs=[f"y{k}" for k in outputs])
+                        outputs=[f"y{k + 1}" for k in outputs])
     except (KeyError, IndexError, TypeError, ValueError):
         return None
 
@@ -192,7 +325,7 @@ def _points_rows(ident, truth, sensor=None):
                 if not getattr(x, "success", False) or x.relay.kind == "biased":
                     continue
                 g = x.G
-                row = [f"y{e.output} <- u{e.input + 1}", x.relay.kind, x.omega, abs(g),
+                row = [f"y{e.output + 1} <- u{e.input + 1}", x.relay.kind, x.omega, abs(g),
                        phase_deg(g)]
                 if truth is not None:
                     gt = (sensed_response(truth[a, b], sensor, x.omega) if sensor
@@ -202,109 +335,200 @@ def _points_rows(ident, truth, sensor=None):
     return rows
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+def ambient_step(board, duration=30.0, period=0.5, out=None):
+    """Workflow step 1 on a board: :func:`fracpp.lab.ambient_check` (records under ``out``)."""
+    amb = ambient_check(board, duration=duration, period=period, out=out)
+    return AmbientStep(amb, str(board.info.get("firmware")), str(board.info.get("board_id")),
+                       str(board.metadata()["emulator"] or board.port), float(board.speed))
 
 
-def _element_figure(e, path):
-    plt = _plt()
-    t, u, y = e.source.data()
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 4.5), sharex=True)
-    a1.plot(t, u[:, e.input], lw=1)
-    a1.set(ylabel=f"u{e.input + 1} (counts)",
-           title=f"relay tests on y{e.output} <- u{e.input + 1}: "
-                 + ("ok" if e.success else "FAILED"))
-    a2.plot(t, y[:, e.output], lw=1)
-    a2.set(xlabel="device time (s)", ylabel=f"sensor {e.output} (degC)")
-    for a in (a1, a2):
-        a.grid(True, alpha=0.3)
-    fig.savefig(path, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    return path
+def _nyquist_curves(ident, truth, sensor):
+    curves = []
+    omega = np.logspace(-3, 0.5, 300)
+    for a, row in enumerate(ident.elements):
+        for b, e in enumerate(row):
+            pts = [(x.relay.kind, complex(x.G)) for x in e.experiments[:3]
+                   if getattr(x, "success", False) and x.relay.kind != "biased"]
+            true = None
+            if truth is not None:
+                true = (sensed_response(truth[a, b], sensor, omega) if sensor
+                        else truth[a, b](1j * omega))
+            curves.append(dict(label=f"y{e.output + 1} <- u{e.input + 1}", omega=omega,
+                               identified=None if e.model is None else e.model(1j * omega),
+                               true=None if true is None else np.asarray(true), points=pts))
+    return curves
 
 
-def _step_figure(ident, truth, path, horizon):
+def _decoupler_verdict(model, truth):
+    from .. import decoupler
+
+    verdict, designs = {}, {}
+    for label, P in (("", model), (" (true elements)", truth)):
+        if P is None or P.shape != (2, 2):
+            continue
+        for method in ("simplified", "inverted"):
+            try:
+                d = decoupler(P, method=method)
+                if not label:
+                    designs[method] = d
+                verdict[method + label] = dict(
+                    proper="proper" if d.proper else "IMPROPER",
+                    causal="causal" if d.causal else "artificial delays (eq. 4.20)",
+                    message=d.message)
+            except ValueError as err:
+                verdict[method + label] = dict(proper="-", causal="-", message=str(err))
+    return verdict, designs
+
+
+def _decoupled_responses(model, horizon):
+    from ..mimo import tf_matrix
     from ..timeresp import step_response
 
-    plt = _plt()
-    n, m = len(ident.outputs), len(ident.inputs)
+    name, dec, note = choose_decoupler(model)
+    D = dec.D if name == "simplified" else tf_matrix(dec)
     t = np.linspace(0.0, horizon, 400)
-    fig, axes = plt.subplots(n, m, figsize=(4 * m, 3 * n), squeeze=False)
-    for a in range(n):
-        for b in range(m):
-            ax = axes[a][b]
-            e = ident.elements[a][b]
-            if truth is not None:
-                ax.plot(t, step_response(truth[a, b], t).outputs.reshape(-1), "k", lw=2,
-                        label="emulator true_model()")
-            if e.model is not None:
-                ax.plot(t, step_response(e.model, t).outputs.reshape(-1), "--",
-                        label="identified FOPDT")
-            ax.set(title=f"y{e.output} <- u{e.input + 1}", xlabel="t (s)",
-                   ylabel="degC per count")
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    return path
+    Q = model @ D
+
+    def steps(G):
+        return np.array([[step_response(G[i, j], t).outputs.reshape(-1) for j in range(2)]
+                         for i in range(2)])
+
+    def describe(e):
+        d0 = f"D(0) = {complex(e(1e-9j)).real:.3g}"
+        if name == "static":
+            return d0
+        parts = [d0] + ([f"delay {e.delay:.3g} s"] if e.delay > 0 else [])
+        if abs(complex(e(1j)) * np.exp(1j * e.delay) - complex(e(1e-9j))) > 1e-9:
+            parts.append("dynamic (a ratio of FO lags)")
+        return ", ".join(parts)
+
+    text = [[describe(D[i, j]) for j in range(2)] for i in range(2)]
+    return dict(name=name, note=note, elements=text, time=t, P=steps(model), Q=steps(Q),
+                outputs=list(model.output_names))
 
 
-def _rga_figure(ident, truth, path):
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    w = ident.omega
-    ax.semilogx(w, np.abs(ident.frequency_rga[0, 0]), label="|lambda11(jw)| identified")
-    if truth is not None:
-        from ..mimo import rga
+def identification_step(board, inputs=(0, 1), outputs=(0, 3), period=0.5, settle=1200.0,
+                        relay=None, out=None, progress=None):
+    """Workflow step 2 on a board: every element by :func:`platform_element` (relays, step fit),
+    the static and frequency RGA, the pairing, the decoupler verdict.
 
+    Returns
+    -------
+    IdentificationStep
+    """
+    from ..identify import identify_mimo
+    from ..mimo import rga
+
+    say = progress or (lambda text: None)
+    opts = dict(DEFAULT_RELAY if relay is None else relay)
+
+    def element(source, i, j):
+        return platform_element(source, i, j, **opts)
+
+    def label(d, n):
+        # identify_mimo runs the elements row by row; its own text counts outputs from 0
+        if d >= n:
+            return "done"
+        return f"y{outputs[d // len(inputs)] + 1} <- u{inputs[d % len(inputs)] + 1}"
+
+    ident = identify_mimo(board, experiment=element, inputs=list(inputs), outputs=list(outputs),
+                          dt=period, settle=settle, out=out,
+                          progress=lambda d, n, txt: say(f"element {min(d + 1, n)}/{n}: "
+                                                         f"{label(d, n)}"))
+    tm = board.true_model() or {}
+    truth = true_elements(tm, outputs, inputs, direction="heating")
+    sensor = tm.get("sensor")
+    step = IdentificationStep(ident, truth, sensor, opts, float(period),
+                              _points_rows(ident, truth, sensor), _nyquist_curves(ident, truth,
+                                                                                  sensor))
+    if truth is not None and ident.static_rga is not None:
         try:
-            ax.semilogx(w, np.abs(rga(truth, w)[0, 0]), "k--", label="|lambda11(jw)| true")
+            step.true_rga = float(np.real(rga(truth)[0, 0]))
+            if ident.omega is not None:
+                step.true_frequency_rga = np.abs(rga(truth, ident.omega)[0, 0])
         except ValueError:
-            pass
-    ax.set(xlabel="omega (rad/s)", ylabel="|lambda11|", title="frequency-dependent RGA")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.savefig(path, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    return path
+            step.true_rga = None
+    if ident.model is not None and ident.model.shape == (2, 2):
+        step.decouplers, step.decoupler_designs = _decoupler_verdict(ident.model, truth)
+        step.decoupled = _decoupled_responses(ident.model, _step_horizon(ident))
+    return step
 
 
-def _step_fit_of(e):
-    """The element's step fit (the last experiment of platform_element), or None."""
-    from ..identify.fit import FitResult
+def build_report(steps, out, title=None):
+    """The report of the steps that ran (``steps``: the dict of :attr:`WorkflowResult.steps`),
+    built from their results alone; writes ``report.md``, ``report.html`` and the figures
+    into ``out``. Returns ``(report.md, report.html, figures)``."""
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rep = Report(title or TITLE)
+    figures = []
+    parts = [("ambient", report_ambient), ("identification", report_identification),
+             ("identification", report_pairing), ("validation", report_validation),
+             ("design", report_design), ("runs", report_runs)]
+    for key, part in parts:
+        if steps.get(key) is not None:
+            figures += part(rep, steps[key], out)
+    if steps.get("link") is not None:
+        report_link(rep, steps["link"])
+    md, ht = rep.write(out)
+    return md, ht, figures
 
-    x = e.experiments[-1] if e.experiments else None
-    return x if isinstance(x, FitResult) and x.success else None
+
+#: Title of the workflow's report.
+TITLE = "fracpp: the section-7.1 workflow on the Peltier platform, from experiment to control"
 
 
-def _params_rows(ident, truth):
-    from ..identify.mimo import fopdt_parameters
+class _Progress:
+    """Progress lines: phase, text, device time elapsed and (from the plan) remaining."""
 
-    rows = []
-    for a, r in enumerate(ident.elements):
-        for b, e in enumerate(r):
-            p = e.parameters or {}
-            tp = fopdt_parameters(truth[a, b]) if truth is not None else None
-            tp = tp or {}
-            sf = _step_fit_of(e)
-            sp = sf.params if sf is not None else {}
-            rows.append([f"y{e.output} <- u{e.input + 1}", p.get("K"), tp.get("K"), p.get("T"),
-                         sp.get("T"), tp.get("T"), p.get("alpha"), sp.get("alpha"),
-                         tp.get("alpha"), p.get("L"), tp.get("L"),
-                         "ok" if e.success else e.message])
-    return rows
+    def __init__(self, board, planned, say):
+        self.board, self.planned, self.say = board, float(planned), say
+        self.t0 = board.clock()
+        self.w0 = time.monotonic()
+        self.banked = 0.0
+        self.phase = ""
+
+    def device(self):
+        return self.banked + (self.board.clock() - self.t0) * self.board.speed
+
+    def use(self, board):
+        """Count device time on ``board`` from now on."""
+        if board is not self.board:
+            self.banked = self.device()
+            self.board, self.t0 = board, board.clock()
+
+    def __call__(self, text):
+        if self.say is None:
+            return
+        dev = self.device()
+        left = max(self.planned - dev, 0.0)
+        self.say(f"[{self.phase}] {text} (device {dev:.0f} s, about {left:.0f} s left; wall "
+                 f"{time.monotonic() - self.w0:.0f} s)")
+
+
+def _planned_seconds(n_elements, opts, settle, ambient, validate, scenario, n_controllers):
+    """A plan of the device time: every element's step, three relays at their typical length
+    (a third of t_max each), the settles, the validation and the runs."""
+    ident = n_elements * (opts["precondition"] + opts["t_max"] + settle)
+    val = (settle + 320.0) if validate else 0.0
+    runs = n_controllers * (scenario.rest + scenario.duration + scenario.baseline)
+    return ambient + ident + val + runs
 
 
 def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
                       ambient_duration=30.0, settle=1200.0, relay=None, progress=None,
-                      title="fracpp: section-7.1 identification workflow on the Peltier platform"):
+                      title=TITLE, validate=True, control=True, scenario=None,
+                      controllers=tuple(CONTROLLERS), design_options=None,
+                      validation_options=None, control_board=None):
     """Run the section-7.1 workflow on a connected board/emulator and write the report.
+
+    Steps, each with its result (:attr:`WorkflowResult.steps`): (1) ambient check; (2) relay
+    identification of every element, RGA, pairing, decoupler verdict; (3) validation of the
+    identified model on a fresh two-input PRBS (:func:`fracpp.lab.validate_model`); (4) the
+    controllers designed from the identified model (:func:`fracpp.lab.design_controllers`);
+    (5) the closed-loop runs of every controller (:func:`fracpp.lab.run_controllers`); then
+    the report, built from those results alone (:func:`build_report`). Steps 3-5 need a 2 x 2
+    identification (steps 4-5 also ``control``).
 
     Parameters
     ----------
@@ -312,139 +536,100 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
     out : path
         Report folder (``report.md``, ``report.html``, figures, ``records/`` CSVs).
     inputs, outputs : sequences
-        The Peltiers (0, 1) and sensors (default 0 and 3, the sensors on the two Peltiers).
+        The Peltiers (0, 1) and sensors (default 0 and 3, the sensors on the two Peltiers;
+        0-based here, y1 and y4 in the report).
     period : float
-        Sample period of the relay loops (device s).
+        Sample period of the relay loops and the validation (device s).
     settle : float
-        Device seconds with the outputs off between elements. Every element's step starts from
-        rest: the plate's FO memory relaxes like t^-alpha, and after 300 s the residue of a
-        diagonal element's experiment still biases the next off-diagonal K by 11-12 % on the
-        emulated plate; after 1200 s by under 2 %.
+        Device seconds with the outputs off between elements, and before the validation. Every
+        element's step starts from rest: the plate's FO memory relaxes like t^-alpha, and after
+        300 s the residue of a diagonal element's experiment still biases the next off-diagonal
+        K by 11-12 % on the emulated plate; after 1200 s by under 2 %.
     relay : dict, optional
-        Options of :func:`fracpp.identify.mimo.relay_element` (default :data:`DEFAULT_RELAY`).
+        Options of :func:`platform_element` (default :data:`DEFAULT_RELAY`).
+    progress : callable(str), optional
+        Progress lines (phase, element or controller, device time elapsed and remaining).
+    validate, control : bool
+        Run the validation / the design and the closed-loop runs.
+    scenario : Scenario, optional
+        The closed-loop scenario (:class:`fracpp.lab.Scenario`).
+    controllers : sequence of str
+        Which of "fopi", "pi", "mpc", "impc" run.
+    design_options, validation_options : dict, optional
+        Passed to :func:`fracpp.lab.design_controllers` / :func:`fracpp.lab.validate_model`.
+    control_board : Board, optional
+        Where the closed-loop runs go (default ``board``): e.g. the emulator again at a time
+        factor that leaves a controller its solve time within a tick's wall time. Another
+        board is taken to be at rest (no rest before its first run).
 
     Returns
     -------
     WorkflowResult
     """
-    from .. import decoupler
-    from ..identify import identify_mimo
-
     out = pathlib.Path(out)
     records = out / "records"
     out.mkdir(parents=True, exist_ok=True)
     t_wall = time.monotonic()
-    s0 = board.sample()
-    say = progress or (lambda *a: None)
-    rep = Report(title)
-    figures = []
-
-    say("ambient check")
-    amb = ambient_check(board, duration=ambient_duration, period=period, out=records)
-    figures.append(amb.save_png(out / "ambient.png", title="ambient / steady-state check"))
-    rep.h2("1. Ambient / steady-state check")
-    rep.p(f"{amb.message}. Board: firmware {board.info.get('firmware')}, board id "
-          f"{board.info.get('board_id')}, {board.metadata()['emulator'] or board.port}, "
-          f"device time factor x{board.speed:g}.")
-    rep.table(["sensor", "mean (degC)", "drift (degC/min)", "noise (degC)"],
-              [[k, amb.details["mean_c"][k], amb.details["drift_c_per_min"][k],
-                amb.details["noise_c"][k]] for k in range(4)])
-    rep.image(figures[-1], "Outputs off: the four object temperatures")
-
+    scenario = Scenario() if scenario is None else scenario
     opts = dict(DEFAULT_RELAY if relay is None else relay)
+    square = len(inputs) == len(outputs) == 2
+    planned = _planned_seconds(len(inputs) * len(outputs), opts, settle, ambient_duration,
+                               validate and square, scenario,
+                               len(controllers) if control and square else 0)
+    say = _Progress(board, planned, progress)
+    steps = {}
+
+    say.phase = "ambient"
+    say("ambient check")
+    steps["ambient"] = amb = ambient_step(board, ambient_duration, period, records)
+    say.phase = "identification"
     say("relay identification")
-
-    def element(source, i, j):
-        return platform_element(source, i, j, **opts)
-
-    ident = identify_mimo(board, experiment=element, inputs=list(inputs), outputs=list(outputs),
-                          dt=period, settle=settle, out=records,
-                          progress=lambda d, n, txt: say(f"element {min(d + 1, n)}/{n}: {txt}"))
-    truth = true_elements(board.true_model(), outputs, inputs, direction="heating")
-    rep.h2("2. Relay tests and FOPDT models of the elements")
-    rep.p("Each element y_i <- u_j, from rest: an FOPDT fitted to the step to the operating "
-          "point u0 gives the static gain K (the step's end alone is short of the steady state "
-          "by the FO tail); a biased relay (Shen's ratio, eq. 3.69, reported beside it), a relay "
-          "with hysteresis and the FO-integrator relay 1/s^alpha give two frequency points (exact "
-          "first harmonics over whole periods); T and alpha from eqs. 3.71-3.72 and L from eq. "
-          f"3.68. Settings: {opts}; sample period {period:g} s. The true elements are the "
-          "emulator's heating-branch models (eq. 5.14, true_model()['heating']); the sensor's "
-          "filter and read latency appear in the identified L. " + ident.message)
-    rep.table(["element", "K", "K true", "T", "T (step fit)", "T true", "alpha",
-               "alpha (step fit)", "alpha true", "L", "L true", "status"],
-              _params_rows(ident, truth))
-    rep.p("T and alpha of the model come from the relay points (eqs. 3.71-3.72, the "
-          "dissertation's route); the step fit that gave K has its own, shown beside them as a "
-          "cross-check. On a weak element whose two relay frequencies are close, they can differ.")
-    sensor = (board.true_model() or {}).get("sensor")
-    rep.p("Measured frequency points (exact first harmonics) next to the true element there"
-          + (f", as the sensor sees it (its filter 1/({sensor['filter_tau_s']:g} s + 1) and read "
-             f"latency {sensor['latency_s']:g} s)" if sensor else "")
-          + "; phases in degrees in (-360, 0], as `fracpp lab relay` prints them.")
-    rep.table(["element", "relay", "omega (rad/s)", "|G|", "arg G (deg)", "|G| true",
-               "arg G true (deg)"], _points_rows(ident, truth, sensor))
-    for row in ident.elements:
-        for e in row:
-            if e.source is not None and hasattr(e.source, "data"):
-                figures.append(_element_figure(e, out / f"relay_y{e.output}_u{e.input + 1}.png"))
-                rep.image(figures[-1], f"Relay tests on y{e.output} <- u{e.input + 1}")
-    decs = {}
-    if ident.model is not None:
-        horizon = 60.0
-        figures.append(_step_figure(ident, truth, out / "elements_step.png", horizon))
-        rep.image(figures[-1], "Step responses: identified FOPDT elements against the "
-                  "emulator's true linear elements")
-    if ident.static_rga is not None:
-        rep.h2("3. Relative gain array and pairing")
-        rep.table(["", *[f"u{j + 1}" for j in ident.inputs]],
-                  [[f"y{i}", *ident.static_rga[a]] for a, i in enumerate(ident.outputs)])
-        if truth is not None:
-            from ..mimo import rga
-
-            try:
-                rep.p("Static RGA of the true elements: lambda11 = "
-                      f"{float(rga(truth)[0, 0]):.4g} (identified {ident.static_rga[0, 0]:.4g}).")
-            except ValueError as err:
-                rep.p(f"Static RGA of the true elements: {err}")
-        rep.p(f"Pairing: {ident.pairing.pairs} ({ident.pairing.message}).")
-        figures.append(_rga_figure(ident, truth, out / "rga.png"))
-        rep.image(figures[-1], "Frequency-dependent RGA lambda11(jw)")
-    if ident.model is not None and ident.model.shape == (2, 2):
-        rep.h2("4. Decoupler design")
-        rows = []
-        for method in ("simplified", "inverted"):
-            try:
-                d = decoupler(ident.model, method=method)
-                decs[method] = d
-                rows.append([method, "proper" if d.proper else "IMPROPER",
-                             "causal" if d.causal else "artificial delays (eq. 4.20)", d.message])
-            except ValueError as err:
-                rows.append([method, "-", "-", str(err)])
-        if truth is not None and truth.shape == (2, 2):
-            for method in ("simplified", "inverted"):
-                try:
-                    d = decoupler(truth, method=method)
-                    rows.append([f"{method} (true elements)", "proper" if d.proper else "IMPROPER",
-                                 "causal" if d.causal else "artificial delays", d.message])
-                except ValueError as err:
-                    rows.append([f"{method} (true elements)", "-", "-", str(err)])
-        rep.table(["method", "properness (eq. 4.16)", "causality", "message"], rows)
-        rep.p("Eq. 4.16 needs the relative order of -P12/P11 and -P21/P22 to be >= 0: identified "
-              "orders that differ by a few thousandths already make the decoupler improper, "
-              "where the true elements (equal orders) give a proper one.")
-        if "simplified" in decs and decs["simplified"].D is not None:
-            rep.code(repr(decs["simplified"].D))
-    s1 = board.sample()
-    dev = (int(s1.device_time_ms) - int(s0.device_time_ms)) / 1000.0
+    steps["identification"] = idstep = identification_step(board, inputs, outputs, period, settle,
+                                                           opts, records, say)
+    ident = idstep.identification
+    labels = dict(output_labels=[f"y{k + 1}" for k in outputs],
+                  input_labels=[f"u{j + 1}" for j in inputs])
+    ok = amb.success and ident.success
+    notes = [prose(ident.message, zero_based_outputs=True)]
+    if not amb.success:
+        notes.insert(0, amb.check.message)
+    if validate and ident.model is not None and square:
+        say.phase = "validation"
+        say(f"outputs off for {settle:g} s, then a fresh two-input PRBS")
+        board.safe()
+        board.wait(settle)
+        val = validate_model(board, ident.model, inputs, outputs, period, out=records,
+                             **dict(validation_options or {}))
+        steps["validation"] = val
+        notes.append(f"validation: {val.message}")
+        ok = ok and val.success
+    if ident.model is not None and square:
+        (out / "identified_model.json").write_text(json.dumps(
+            model_to_dict(ident.model, **labels), indent=1) + "\n")
+    if control and ident.model is not None and square:
+        say.phase = "design"
+        say("controllers from the identified model")
+        design = design_controllers(ident.model, **labels, **dict(design_options or {}))
+        steps["design"] = design
+        notes.append(f"design: {design.message}")
+        say.phase = "control"
+        cboard = board if control_board is None else control_board
+        say.use(cboard)
+        if cboard is board:
+            say(f"outputs off for {scenario.rest:g} s before the first run")
+            board.safe()
+            board.wait(scenario.rest)
+        runs = run_controllers(cboard, design, scenario, keys=controllers, sensors=outputs,
+                               out=records, progress=say)
+        steps["runs"] = runs
+        notes.append(runs.message)
+        ok = ok and runs.success
+    dev = say.device()
     wall = time.monotonic() - t_wall
-    st = board.stats()
-    rep.h2("5. Link")
-    rep.p(f"{dev:.0f} s of device time in {wall:.1f} s wall. Link counters: "
-          + ", ".join(f"{k} {st[k]}" for k in ("frames_sent", "frames_received", "crc_errors",
-                                              "retries", "timeouts") if k in st)
-          + (f"; SET_AND_READ latency median {st['latency_median_ms']:.3f} ms, p99 "
-             f"{st['latency_p99_ms']:.3f} ms" if "latency_median_ms" in st else "") + ".")
-    md, ht = rep.write(out)
-    ok = bool(amb.success and ident.success)
-    msg = ident.message if amb.success else f"{amb.message}; {ident.message}"
-    return WorkflowResult(ok, msg, amb, ident, decs, truth, md, ht, figures, wall, dev)
+    steps["link"] = LinkStep(dev, wall, board.stats())
+    say.phase = "report"
+    say("writing the report")
+    md, ht, figures = build_report(steps, out, title)
+    return WorkflowResult(bool(ok), "; ".join(notes), amb.check, ident, idstep.decoupler_designs,
+                          idstep.truth, md,
+                          ht, figures, wall, dev, steps)

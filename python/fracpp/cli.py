@@ -6,6 +6,9 @@
                                                   and a verdict line
     fracpp lab emulator [--speed F] ...           run the Peltier emulator in the foreground
     fracpp lab ambient|step|relay [--port P] ...  experiments, recorded under --out
+    fracpp lab workflow [--port P] --out DIR      section 7.1 from experiment to closed loop
+    fracpp lab control --controller fopi|pi|mpc|impc --setpoint 26,29 --duration S
+                                                  one closed-loop run, recorded under --out
     fracpp mpc-study [--mode simulation|emulator]  section 5.6: FO MPC, integer MPC and PI on the
                                                   Peltier models; table and figures under --out
 
@@ -449,7 +452,108 @@ def _parser():
     r.add_argument("--time-limit", type=_positive, default=600.0,
                    help="device seconds of the relay")
     r.add_argument("--out", default=None, help="folder for the CSV records and PNG (None: none)")
+    w = lsub.add_parser("workflow", formatter_class=_Formatter,
+                        help="section 7.1: identification, validation, controller design and "
+                             "closed-loop runs of every controller; report.md and report.html")
+    _add_connection(w)
+    w.add_argument("--out", default="out/lab", help="folder for the report, figures and records")
+    w.add_argument("--settle", type=_nonnegative, default=1200.0,
+                   help="device seconds with the outputs off between elements")
+    w.add_argument("--controllers", default="fopi,pi,mpc,impc",
+                   help="comma-separated controllers to run (fopi, pi, mpc, impc)")
+    c = lsub.add_parser("control", formatter_class=_Formatter,
+                        help="one closed-loop run of a controller designed from a model, at "
+                             "Ts = 0.2 s; CSV record always, a live plot where a display exists")
+    _add_connection(c)
+    c.add_argument("--controller", required=True, choices=("fopi", "pi", "mpc", "impc"),
+                   help="decoupled FO-PI, SIMC PI, FO MPC or integer MPC")
+    c.add_argument("--setpoint", type=_pair, default=(26.0, 29.0),
+                   help="set points of y1 and y4, degC, as 'a,b'")
+    c.add_argument("--duration", type=_positive, default=150.0, help="device seconds of control")
+    c.add_argument("--model", default=None,
+                   help="identified_model.json of a `lab workflow` run (None: the "
+                        "dissertation's eq. 5.14 with the sensor's 0.25 s)")
+    c.add_argument("--out", default="out/lab/control", help="folder for the CSV record and PNG")
     return parser
+
+
+def _pair(text):
+    """argparse type: two finite numbers 'a,b'."""
+    parts = text.split(",")
+    try:
+        values = tuple(float(v) for v in parts)
+    except ValueError:
+        values = ()
+    if len(values) != 2 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"must be two numbers 'a,b', got {text!r}")
+    return values
+
+
+def _lab_workflow(args):
+    from .lab.closed_loop import winner
+    from .lab.design import CONTROLLERS
+    from .lab.workflow import platform_workflow
+    from .lab.workflow_report import metrics_markdown
+
+    keys = tuple(k.strip() for k in args.controllers.split(",") if k.strip())
+    bad = [k for k in keys if k not in CONTROLLERS]
+    if bad or not keys:
+        raise CliError(f"--controllers must be among {', '.join(CONTROLLERS)}, got "
+                       f"{args.controllers!r}")
+    with _connect(args) as board:
+        res = platform_workflow(board, args.out, settle=args.settle, controllers=keys,
+                                progress=lambda text: print(f"  {text}", flush=True))
+    print(f"{'ok' if res.success else 'INCOMPLETE'}: {res.message}")
+    if res.runs is not None:
+        print(metrics_markdown(res.runs))
+        print(winner(res.runs.runs)[1])
+    print(f"report: {res.report_md}, {res.report_html}")
+    return 0 if res.success else 1
+
+
+def _lab_control(args):
+    import json
+    import os
+    import pathlib
+
+    from .lab import LivePlot
+    from .lab.closed_loop import Scenario, run_closed_loop
+    from .lab.design import design_controllers, model_from_dict
+    from .lab.mpc_study import HEATING
+
+    if args.model is None:
+        import fracpp
+
+        model = fracpp.tf_matrix([[fracpp.Fotf([K], [0.0], [T, 1.0], [a, 0.0], delay=0.25)
+                                   for (K, T, a) in row] for row in HEATING])
+    else:
+        try:
+            model = model_from_dict(json.loads(pathlib.Path(args.model).read_text()))
+        except (OSError, json.JSONDecodeError) as e:
+            raise CliError(f"--model {args.model}: {e}") from None
+    design = design_controllers(model, output_labels=("y1", "y4"))
+    d = design.designs[args.controller]
+    scenario = Scenario(reference=args.setpoint, change_at=math.inf, load_at=math.inf,
+                        duration=args.duration, rest=0.0)
+    # a live plot where a display exists (redrawn at most once a second), the CSV always
+    live = LivePlot(sensors=(0, 3)) if os.environ.get("DISPLAY") else None
+    with _connect(args) as board:
+        r = run_closed_loop(board, d, scenario, out=args.out, live=live,
+                            progress=lambda text: print(f"  {text}", flush=True))
+    png = None if live is None else live.save(
+        pathlib.Path(args.out) / f"closed_loop_{args.controller}.png")
+    print(r.message)
+    for name, value in d.parameters:
+        print(f"  {name}: {value}")
+    if r.segments:
+        for i, label in enumerate(("y1", "y4")):
+            m = r.segments["step"][i]
+            print(f"{label}: IAE {r.iae[i]:.4g} degC s, overshoot {m.overshoot:.3g} %, settling "
+                  f"2 % {m.settling_time:.3g} s, final error {m.final_error:+.3f} degC")
+        print(f"peak |u| {r.peak_input:.0f} counts; {r.missed} missed ticks; jitter rms "
+              f"{1e3 * r.jitter_rms:.3g} ms")
+    print(f"record: {r.path}" + ("" if png is None else f"; live plot: {png}"))
+    return 0 if r.success else 1
 
 
 def _check_out(args):
@@ -517,7 +621,7 @@ def main(argv: list[str] | None = None) -> int:
             if args.command == "mpc-study":
                 return _mpc_study(args)
             handlers = {"diagnose": _diagnose, "ambient": _ambient, "step": _step,
-                        "relay": _relay}
+                        "relay": _relay, "workflow": _lab_workflow, "control": _lab_control}
             return handlers[args.lab_command](args)
         except KeyboardInterrupt:
             Progress.end_line()

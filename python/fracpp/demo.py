@@ -4,10 +4,11 @@
    figures (Mittag-Leffler relaxation curves, a fractional derivative against its closed form,
    the Bode plot of an Oustaloup approximation of s^0.5 against the ideal operator and the
    band-limited operator it tends to, with its phase ripple per order N).
-2. The lab: the Peltier emulator is started faster than real time and the identification
-   workflow of dissertation section 7.1 runs on the 2x2 platform through the real serial
-   protocol (:func:`fracpp.lab.workflow.platform_workflow`); the report goes to
-   ``<out>/lab/report.md`` and ``report.html``.
+2. The lab: the Peltier emulator is started faster than real time and the workflow of
+   dissertation section 7.1 runs on the 2x2 platform through the real serial protocol
+   (:func:`fracpp.lab.workflow.platform_workflow`): identification, validation on a fresh
+   record, controller design (decoupled FO-PI, SIMC PI, FO MPC, integer MPC) and every
+   controller in closed loop; the report goes to ``<out>/lab/report.md`` and ``report.html``.
 """
 from __future__ import annotations
 
@@ -197,25 +198,45 @@ def _explain_oustaloup(fracpp, alpha, wb, wh):
           f"{alpha * 90:g} deg on [0.1, 10] rad/s {np.max(np.abs(phase - alpha * 90)):.4f} deg")
 
 
-def run_lab_demo(out, speed=None, quick=False, lockstep=False):
-    """The section-7.1 workflow on the emulator; returns the report and figure paths."""
+#: Device-to-wall time factor of the demo's closed-loop runs (a second emulator): a tick of
+#: 0.2 device s is then 10 ms of wall time, room for the host loop and the MPC's solve on a
+#: loaded 2-core machine (at the identification's x100 it would be 2 ms).
+DEMO_CONTROL_SPEED = 20.0
+
+
+def run_lab_demo(out, speed=None, quick=False, lockstep=False, control_speed=None):
+    """The section-7.1 workflow on the emulator, from the experiments to the controllers
+    running in closed loop; returns the report and figure paths.
+
+    The identification and validation run on an emulator at ``speed`` (default
+    :data:`DEMO_SPEED`), the closed-loop runs on a second one at ``control_speed`` (default
+    :data:`DEMO_CONTROL_SPEED`), the same plant. ``quick``: one element, no validation or
+    control (for tests).
+    """
     from .lab import connect
-    from .lab.workflow import platform_workflow
+    from .lab.workflow import DEFAULT_RELAY, platform_workflow
+    from .lab.workflow_report import metrics_markdown
 
     speed = DEMO_SPEED if speed is None else float(speed)
-    clock = "in lockstep with the host" if lockstep else f"at x{speed:g} real time"
-    print(f"\nLab: starting the Peltier emulator {clock}; section-7.1 "
-          "identification workflow through the serial protocol")
-    from .lab.workflow import DEFAULT_RELAY
-
+    control_speed = DEMO_CONTROL_SPEED if control_speed is None else float(control_speed)
+    clock = ("in lockstep with the host" if lockstep else
+             f"at x{speed:g} real time (closed loop at x{control_speed:g})")
+    print(f"\nLab: starting the Peltier emulator {clock}; the section-7.1 workflow through the "
+          "serial protocol: identification, validation, design, closed-loop runs")
     kw = dict(inputs=(0,), outputs=(0,), ambient_duration=10.0, settle=0.0,
               relay=dict(DEFAULT_RELAY, precondition=100.0)) if quick else {}
     # generous link timeouts: on a loaded machine the emulator thread can be late to answer
-    with connect("emulator", speed=speed, in_process=True, seed=1, timeout=0.2,
-                 retries=5, lockstep=lockstep) as board:
+    link = dict(in_process=True, timeout=0.2, retries=5, lockstep=lockstep)
+    with connect("emulator", speed=speed, seed=1, **link) as board, \
+            connect("emulator", speed=control_speed, seed=2, **link) as control:
         res = platform_workflow(board, out, progress=lambda text: print(f"  {text}", flush=True),
-                                **kw)
+                                control_board=control, **kw)
     print(f"  {'ok' if res.success else 'INCOMPLETE'}: {res.message}")
+    if res.runs is not None:
+        from .lab.closed_loop import winner
+
+        print("\n" + metrics_markdown(res.runs) + "\n")
+        print("  " + winner(res.runs.runs)[1])
     print(f"  {res.device_seconds:.0f} s of device time in {res.wall_seconds:.1f} s wall")
     print(f"  report: {res.report_md}, {res.report_html}")
     return [res.report_md, res.report_html] + list(res.figures)

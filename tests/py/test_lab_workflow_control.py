@@ -222,3 +222,10 @@ def test_report_prose_has_no_dict_reprs_or_long_coefficients():
                            "D12 0; (1) * exp(-0.05337 s)")
     assert prose("pairing y0-u1, y3-u2", zero_based_outputs=True) == "pairing y1-u1, y4-u2"
     assert prose("loop 1 (y1 <- u1)") == "loop 1 (y1 <- u1)"
+
+
+def test_cli_lab_workflow_names_the_controllers_it_accepts(tmp_path, capsys):
+    code = fracpp.cli.main(["lab", "workflow", "--port", "emulator", "--lockstep",
+                            "--controllers", "fopi,lqr", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 1 and "--controllers must be among fopi, pi, mpc, impc" in err

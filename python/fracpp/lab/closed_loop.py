@@ -55,13 +55,13 @@ class Scenario:
     """
 
     reference: tuple = REFERENCE_C
-    change_at: float = 150.0
+    change_at: float = 120.0
     change_to: tuple = (28.0, 27.0)
-    load_at: float = 300.0
+    load_at: float = 240.0
     load: tuple = (30.0, 0.0)
-    duration: float = 450.0
+    duration: float = 360.0
     baseline: float = 4.0
-    rest: float = 600.0
+    rest: float = 400.0
 
     def __post_init__(self):
         if not (self.duration > 0 and 0 < self.change_at <= self.load_at):
@@ -159,7 +159,8 @@ class ClosedLoopRun:
 
 @dataclass
 class RunsResult:
-    """All controllers' runs (:func:`run_controllers`) and the scenario."""
+    """All controllers' runs (:func:`run_controllers`), the scenario, and where they ran (the
+    emulator's command or the port, and the device time factor)."""
 
     success: bool
     message: str
@@ -167,6 +168,7 @@ class RunsResult:
     runs: list
     output_labels: list
     input_labels: list
+    where: str = ""
 
 
 class _TickPlatform(BoardPlatform):
@@ -320,8 +322,9 @@ def run_controllers(board, design, scenario=None, keys=tuple(CONTROLLERS), perio
     failed = [r.name for r in runs if not r.success]
     msg = (f"{len(runs)} closed-loop runs at Ts {period:g} s" if ok else
            f"runs that did not complete: {', '.join(failed)}")
+    where = f"{board.metadata()['emulator'] or board.port}, device time factor x{board.speed:g}"
     return RunsResult(ok, msg, scenario, runs, [f"y{k + 1}" for k in sensors],
-                      ["u1", "u2"])
+                      ["u1", "u2"], where)
 
 
 def winner(runs, tolerance=0.2):

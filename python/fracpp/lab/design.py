@@ -13,7 +13,8 @@ study's ``step(y, r) -> u`` protocol (:func:`fracpp.lab.run_study_loop`):
 - ``"pi"``: the integer baseline: SIMC PI (Skogestad 2003) on each diagonal element's
   ``alpha = 1`` FOPDT fit, no decoupler (figure 5.8's baseline);
 - ``"mpc"``: the FO MPC of section 5.6 (``Np = 40``, ``Nu = 10``, ``W_y = diag(1, 0.5)``) on the
-  identified FO model, exact kernel predictor (:func:`fracpp.control.mpc_model`);
+  identified FO model, exact kernel predictor (:func:`fracpp.control.mpc_model`) when the
+  orders are commensurate, else Oustaloup's realization of each ``s^alpha`` (eq. 4.38);
 - ``"impc"``: the integer-order MPC (``Np = 30``, ``Nu = 20``) on the ``alpha = 1`` fits
   (:func:`fracpp.lab.fit_integer_models`), one linear model as MATLAB's MPC of the dissertation.
 
@@ -245,8 +246,18 @@ def design_controllers(model, Ts=TS, omega_c=0.15, phase_margin=60.0, flat_phase
                      (f"loop {i + 1} phase margin", f"{res[1]:.3g} deg")]
     designs["pi"] = ControllerDesign("pi", CONTROLLERS["pi"], pi, params, achieved)
 
-    # the MPCs: FO model with the kernel predictor, integer fits with exact ZOH
-    fo_model = mpc_model(_with_delay(model, Ts), Ts, method="kernel")
+    # the MPCs: FO model with the kernel predictor (commensurate orders) or, for identified
+    # orders that differ, Oustaloup's (eq. 4.38, the dissertation's route); integer fits by ZOH
+    try:
+        fo_model = mpc_model(_with_delay(model, Ts), Ts, method="kernel")
+    except ValueError as err:
+        if "commensurate" not in str(err):
+            raise
+        fo_model = mpc_model(_with_delay(model, Ts), Ts, method="oustaloup")
+        notes_fo = ("the identified orders are not commensurate, which the exact kernel "
+                    "predictor needs: Oustaloup's realization of each s^alpha (eq. 4.38)")
+    else:
+        notes_fo = "the exact kernel predictor"
     int_tf = tf_matrix([[Fotf([p["K"]], [0.0], [p["T"], 1.0], [1.0, 0.0], delay=p["L"] + Ts)
                          for p in row] for row in fit.params])
     int_model = mpc_model(int_tf, Ts, method="integer")
@@ -255,11 +266,13 @@ def design_controllers(model, Ts=TS, omega_c=0.15, phase_margin=60.0, flat_phase
         params = [("horizons", f"Np {Np}, Nu {Nu} ({Np * Ts:g} s of prediction)"),
                   ("weights", f"W_y diag({wy[0]:g}, {wy[1]:g}), W_du {wdu:g}"),
                   ("input bounds", f"|u| <= {U_LIMIT:g} counts"),
-                  ("model", f"{m.description} ({m.A.shape[0]} states)")]
+                  ("model", f"{m.description} ({m.A.shape[0]} states)"
+                            + (f"; {notes_fo}" if key == "mpc" else ""))]
         designs[key] = ControllerDesign(key, CONTROLLERS[key], ctrl, params,
                                         [("offset-free", "constant output disturbance estimate")])
     ok = bool(dd.success)
-    msg = ("four controllers designed" if ok else "; ".join(notes)) + f"; FO-PI behind the {dec_note}"
+    msg = (("four controllers designed" if ok else "; ".join(notes))
+           + f"; FO-PI behind the {dec_note}")
     return DesignResult(ok, msg, model, Ts, designs, dd, dec_name, fit, out_l, in_l)
 
 

@@ -13,6 +13,7 @@ protocol. Each step returns a result object (:attr:`WorkflowResult.steps`) and t
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import pathlib
 import time
@@ -22,6 +23,7 @@ import numpy as np
 
 from ..identify import fit_fopdt, fopdt_from_relays
 from ..identify.mimo import relay_runs
+from ._peltier import PeltierError
 from .closed_loop import Scenario, run_controllers
 from .design import CONTROLLERS, choose_decoupler, design_controllers, model_to_dict
 from .experiments import ambient_check
@@ -218,11 +220,13 @@ class IdentificationStep:
 
 @dataclass
 class LinkStep:
-    """The link's counters over the workflow: device and wall seconds, ``board.stats()``."""
+    """The link's counters over the workflow: device and wall seconds, ``board.stats()``, and
+    whether the emulator ran in lockstep (then the report leaves the host's timings out)."""
 
     device_seconds: float
     wall_seconds: float
     stats: dict
+    lockstep: bool = False
 
 
 @dataclass
@@ -508,8 +512,8 @@ class _Progress:
 
 def _planned_seconds(n_elements, opts, settle, ambient, validate, scenario, n_controllers):
     """A plan of the device time: every element's step, three relays at their typical length
-    (a third of t_max each), the settles, the validation and the runs."""
-    ident = n_elements * (opts["precondition"] + opts["t_max"] + settle)
+    on the emulated plate (half of t_max each), the settles, the validation and the runs."""
+    ident = n_elements * (opts["precondition"] + 1.5 * opts["t_max"] + settle)
     val = (settle + 320.0) if validate else 0.0
     runs = n_controllers * (scenario.rest + scenario.duration + scenario.baseline)
     return ambient + ident + val + runs
@@ -579,57 +583,75 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
     say = _Progress(board, planned, progress)
     steps = {}
 
-    say.phase = "ambient"
-    say("ambient check")
-    steps["ambient"] = amb = ambient_step(board, ambient_duration, period, records)
-    say.phase = "identification"
-    say("relay identification")
-    steps["identification"] = idstep = identification_step(board, inputs, outputs, period, settle,
-                                                           opts, records, say)
-    ident = idstep.identification
-    labels = dict(output_labels=[f"y{k + 1}" for k in outputs],
-                  input_labels=[f"u{j + 1}" for j in inputs])
-    ok = amb.success and ident.success
-    notes = [prose(ident.message, zero_based_outputs=True)]
-    if not amb.success:
-        notes.insert(0, amb.check.message)
-    if validate and ident.model is not None and square:
-        say.phase = "validation"
-        say(f"outputs off for {settle:g} s, then a fresh two-input PRBS")
-        board.safe()
-        board.wait(settle)
-        val = validate_model(board, ident.model, inputs, outputs, period, out=records,
-                             **dict(validation_options or {}))
-        steps["validation"] = val
-        notes.append(f"validation: {val.message}")
-        ok = ok and val.success
-    if ident.model is not None and square:
-        (out / "identified_model.json").write_text(json.dumps(
-            model_to_dict(ident.model, **labels), indent=1) + "\n")
-    if control and ident.model is not None and square:
-        say.phase = "design"
-        say("controllers from the identified model")
-        design = design_controllers(ident.model, **labels, **dict(design_options or {}))
-        steps["design"] = design
-        notes.append(f"design: {design.message}")
-        say.phase = "control"
-        cboard = board if control_board is None else control_board
-        say.use(cboard)
-        if cboard is board:
-            say(f"outputs off for {scenario.rest:g} s before the first run")
+    notes = []
+
+    def run_steps():
+        say.phase = "ambient"
+        say("ambient check")
+        steps["ambient"] = amb = ambient_step(board, ambient_duration, period, records)
+        say.phase = "identification"
+        say("relay identification")
+        idstep = identification_step(board, inputs, outputs, period, settle, opts, records,
+                                     say)
+        steps["identification"] = idstep
+        ident = idstep.identification
+        labels = dict(output_labels=[f"y{k + 1}" for k in outputs],
+                      input_labels=[f"u{j + 1}" for j in inputs])
+        ok = amb.success and ident.success
+        if not amb.success:
+            notes.append(amb.check.message)
+        notes.append(prose(ident.message, zero_based_outputs=True))
+        if validate and ident.model is not None and square:
+            say.phase = "validation"
+            say(f"outputs off for {settle:g} s, then a fresh two-input PRBS")
             board.safe()
-            board.wait(scenario.rest)
-        runs = run_controllers(cboard, design, scenario, keys=controllers, sensors=outputs,
-                               out=records, progress=say)
-        steps["runs"] = runs
-        notes.append(runs.message)
-        ok = ok and runs.success
+            board.wait(settle)
+            val = validate_model(board, ident.model, inputs, outputs, period, out=records,
+                                 **dict(validation_options or {}))
+            steps["validation"] = val
+            notes.append(f"validation: {val.message}")
+            ok = ok and val.success
+        if ident.model is not None and square:
+            (out / "identified_model.json").write_text(json.dumps(
+                model_to_dict(ident.model, **labels), indent=1) + "\n")
+        if control and ident.model is not None and square:
+            say.phase = "design"
+            say("controllers from the identified model")
+            design = design_controllers(ident.model, **labels, **dict(design_options or {}))
+            steps["design"] = design
+            notes.append(f"design: {prose(design.message)}")
+            say.phase = "control"
+            cboard = board if control_board is None else control_board
+            say.use(cboard)
+            if cboard is board:
+                say(f"outputs off for {scenario.rest:g} s before the first run")
+                board.safe()
+                board.wait(scenario.rest)
+            runs = run_controllers(cboard, design, scenario, keys=controllers, sensors=outputs,
+                                   out=records, progress=say)
+            steps["runs"] = runs
+            notes.append(runs.message)
+            ok = ok and runs.success
+        return ok
+
+    try:
+        ok = run_steps()
+    except PeltierError as err:
+        # a device fault or a broken link: the report of the steps before it, and every sample
+        # measured is in records/
+        ok = False
+        notes.append(f"stopped by {type(err).__name__} in the {say.phase} phase: {err}")
+        with contextlib.suppress(PeltierError):
+            board.safe()
     dev = say.device()
     wall = time.monotonic() - t_wall
-    steps["link"] = LinkStep(dev, wall, board.stats())
+    steps["link"] = LinkStep(dev, wall, board.stats(),
+                             bool(getattr(board.emulator, "lockstep", False)))
     say.phase = "report"
     say("writing the report")
     md, ht, figures = build_report(steps, out, title)
-    return WorkflowResult(bool(ok), "; ".join(notes), amb.check, ident, idstep.decoupler_designs,
-                          idstep.truth, md,
+    amb, idstep = steps.get("ambient"), steps.get("identification")
+    return WorkflowResult(bool(ok), "; ".join(notes), amb and amb.check,
+                          idstep and idstep.identification,
+                          idstep.decoupler_designs if idstep else {}, idstep and idstep.truth, md,
                           ht, figures, wall, dev, steps)

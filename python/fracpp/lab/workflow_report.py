@@ -426,7 +426,8 @@ def metrics_rows(runs):
                          seg(r, "load", i, "peak_deviation"),
                          _g(r.peak_input, 4), _g(r.saturated_time[i], 3),
                          str(r.missed + r.overruns),
-                         _g(1e3 * r.jitter_rms, 3), solve])
+                         "-" if not math.isfinite(r.jitter_rms) else f"{1e3 * r.jitter_rms:.2f}",
+                         solve])
     return rows
 
 
@@ -473,7 +474,8 @@ def report_runs(rep, runs, out):
     rep.h2("6. Closed-loop runs on the platform")
     load = ", ".join(f"{v:+g} counts on {runs.input_labels[j]}" for j, v in enumerate(sc.load)
                      if v != 0)
-    rep.p(f"Through the serial protocol at the design's sampling time. From rest, set points "
+    rep.p("Through the serial protocol at the design's sampling time"
+          + (f" ({runs.where})" if runs.where else "") + ". From rest, set points "
           f"{sc.reference[0]:g} / {sc.reference[1]:g} degC ({runs.output_labels[0]} / "
           f"{runs.output_labels[1]}, section 5.6's references), at {sc.change_at:g} s a change "
           f"to {sc.change_to[0]:g} / {sc.change_to[1]:g} degC, at {sc.load_at:g} s an input "
@@ -501,10 +503,17 @@ def report_link(rep, link):
     """The link section from a ``LinkStep``."""
     st = link.stats
     rep.h2("Link")
+    counters = ", ".join(f"{k.replace('_', ' ')} {st[k]}" for k in
+                         ("frames_sent", "frames_received", "crc_errors", "retries", "timeouts")
+                         if k in st)
+    if link.lockstep:
+        rep.p(f"{link.device_seconds:.0f} s of device time, the emulator in lockstep with the "
+              f"host (the host's wall time and link latencies are left out here, so that the "
+              f"report is the same on every machine but for the MPC solve times). Link "
+              f"counters: {counters}.")
+        return []
     rep.p(f"{link.device_seconds:.0f} s of device time in {link.wall_seconds:.1f} s wall. Link "
-          "counters: " + ", ".join(f"{k.replace('_', ' ')} {st[k]}" for k in
-                                   ("frames_sent", "frames_received", "crc_errors", "retries",
-                                    "timeouts") if k in st)
+          f"counters: {counters}"
           + (f"; SET_AND_READ latency median {st['latency_median_ms']:.3f} ms, p99 "
              f"{st['latency_p99_ms']:.3f} ms" if "latency_median_ms" in st else "") + ".")
     return []

@@ -132,7 +132,8 @@ def validate_record(model, time, inputs, outputs, rest_c, output_labels=None,
     model : TfMatrix
         The identified p x m model of deviations from rest.
     time : array_like (N,)
-        Sample times (s), uniformly spaced.
+        Sample times (s), increasing (the device clock: gaps where a host loop dropped ticks
+        are fine).
     inputs : array_like (N, m)
         Applied inputs, each held until the next sample.
     outputs : array_like (N, p)
@@ -203,10 +204,14 @@ def validate_model(board, model, inputs=(0, 1), outputs=(0, 3), period=0.5, rest
     t, cmd, applied, y = _arrays(samples, cmd)
     labels = dict(output_labels=[f"y{k + 1}" for k in outputs],
                   input_labels=[f"u{j + 1}" for j in inputs])
-    if t.size != u.shape[0]:
-        n = min(t.size, u.shape[0])
+    # ticks the host loop dropped (overrun "skip") leave gaps; the samples taken carry the
+    # device clock and the inputs applied, which is all the prediction needs. The rest is the
+    # samples before the PRBS's first tick on the device clock.
+    n0 = int(np.count_nonzero(t < (n0 - 0.5) * period))
+    if n0 < 2 or t.size - n0 < 10:
+        n = t.size
         return ValidationResult(False, f"incomplete record ({t.size} of {u.shape[0]} samples)",
-                                t[:n], applied[:n][:, inputs], y[:n][:, outputs],
+                                t, applied[:, inputs], y[:, outputs],
                                 np.full((n, len(outputs)), np.nan), np.full(len(outputs), np.nan),
                                 np.full(len(outputs), np.nan), path=path, **labels)
     ok = _readings_ok(samples)
@@ -218,5 +223,6 @@ def validate_model(board, model, inputs=(0, 1), outputs=(0, 3), period=0.5, rest
     res = validate_record(model, t[n0:], applied[n0:][:, inputs], y[n0:][:, outputs], rest_c,
                           path=path, **labels)
     res.message = (f"{res.message} on a fresh {duration:g} s two-input PRBS u0 {u0:g} +- "
-                   f"{amplitude:g} counts, {bit_time:g} s bits, {stats.missed} missed ticks")
+                   f"{amplitude:g} counts, {bit_time:g} s bits, {stats.missed} missed ticks "
+                   f"({t.size} of {u.shape[0]} samples)")
     return res

@@ -384,7 +384,7 @@ def _decoupler_verdict(model, truth):
     return verdict, designs
 
 
-def _decoupled_responses(model, horizon):
+def _decoupled_responses(model, horizon, output_labels):
     from ..mimo import tf_matrix
     from ..timeresp import step_response
 
@@ -408,7 +408,7 @@ def _decoupled_responses(model, horizon):
 
     text = [[describe(D[i, j]) for j in range(2)] for i in range(2)]
     return dict(name=name, note=note, elements=text, time=t, P=steps(model), Q=steps(Q),
-                outputs=list(model.output_names))
+                outputs=list(output_labels))
 
 
 def identification_step(board, inputs=(0, 1), outputs=(0, 3), period=0.5, settle=1200.0,
@@ -454,7 +454,8 @@ def identification_step(board, inputs=(0, 1), outputs=(0, 3), period=0.5, settle
             step.true_rga = None
     if ident.model is not None and ident.model.shape == (2, 2):
         step.decouplers, step.decoupler_designs = _decoupler_verdict(ident.model, truth)
-        step.decoupled = _decoupled_responses(ident.model, _step_horizon(ident))
+        step.decoupled = _decoupled_responses(ident.model, _step_horizon(ident),
+                                              [f"y{k + 1}" for k in outputs])
     return step
 
 
@@ -483,14 +484,16 @@ TITLE = "fracpp: the section-7.1 workflow on the Peltier platform, from experime
 
 
 class _Progress:
-    """Progress lines: phase, text, device time elapsed and (from the plan) remaining."""
+    """Progress lines: phase, text, device time elapsed and remaining (the plan of the phases
+    still to come, plus what is left of the current one's, at least nothing)."""
 
-    def __init__(self, board, planned, say):
-        self.board, self.planned, self.say = board, float(planned), say
+    def __init__(self, board, plan, say):
+        self.board, self.plan, self.say = board, dict(plan), say
         self.t0 = board.clock()
         self.w0 = time.monotonic()
         self.banked = 0.0
         self.phase = ""
+        self.phase_start = 0.0
 
     def device(self):
         return self.banked + (self.board.clock() - self.t0) * self.board.speed
@@ -501,22 +504,31 @@ class _Progress:
             self.banked = self.device()
             self.board, self.t0 = board, board.clock()
 
+    def enter(self, phase):
+        self.phase, self.phase_start = phase, self.device()
+
+    def remaining(self):
+        names = list(self.plan)
+        later = names[names.index(self.phase) + 1:] if self.phase in names else []
+        now = max(self.plan.get(self.phase, 0.0) - (self.device() - self.phase_start), 0.0)
+        return now + sum(self.plan[k] for k in later)
+
     def __call__(self, text):
         if self.say is None:
             return
-        dev = self.device()
-        left = max(self.planned - dev, 0.0)
-        self.say(f"[{self.phase}] {text} (device {dev:.0f} s, about {left:.0f} s left; wall "
-                 f"{time.monotonic() - self.w0:.0f} s)")
+        self.say(f"[{self.phase}] {text} (device {self.device():.0f} s, about "
+                 f"{self.remaining():.0f} s left; wall {time.monotonic() - self.w0:.0f} s)")
 
 
-def _planned_seconds(n_elements, opts, settle, ambient, validate, scenario, n_controllers):
-    """A plan of the device time: every element's step, three relays at their typical length
-    on the emulated plate (half of t_max each), the settles, the validation and the runs."""
-    ident = n_elements * (opts["precondition"] + 1.5 * opts["t_max"] + settle)
-    val = (settle + 320.0) if validate else 0.0
-    runs = n_controllers * (scenario.rest + scenario.duration + scenario.baseline)
-    return ambient + ident + val + runs
+def _plan(n_elements, opts, settle, ambient, validate, scenario, n_controllers):
+    """Planned device seconds per phase: every element's step, three relays at their typical
+    length on the emulated plate (half of t_max each) and the settles; the validation; the
+    runs with their rests."""
+    return {"ambient": float(ambient),
+            "identification": n_elements * (opts["precondition"] + 1.5 * opts["t_max"] + settle),
+            "validation": (settle + 320.0) if validate else 0.0, "design": 0.0,
+            "control": n_controllers * (scenario.rest + scenario.duration + scenario.baseline),
+            "report": 0.0}
 
 
 def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
@@ -577,19 +589,18 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
     scenario = Scenario() if scenario is None else scenario
     opts = dict(DEFAULT_RELAY if relay is None else relay)
     square = len(inputs) == len(outputs) == 2
-    planned = _planned_seconds(len(inputs) * len(outputs), opts, settle, ambient_duration,
-                               validate and square, scenario,
-                               len(controllers) if control and square else 0)
-    say = _Progress(board, planned, progress)
+    plan = _plan(len(inputs) * len(outputs), opts, settle, ambient_duration, validate and square,
+                 scenario, len(controllers) if control and square else 0)
+    say = _Progress(board, plan, progress)
     steps = {}
 
     notes = []
 
     def run_steps():
-        say.phase = "ambient"
+        say.enter("ambient")
         say("ambient check")
         steps["ambient"] = amb = ambient_step(board, ambient_duration, period, records)
-        say.phase = "identification"
+        say.enter("identification")
         say("relay identification")
         idstep = identification_step(board, inputs, outputs, period, settle, opts, records,
                                      say)
@@ -602,7 +613,7 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
             notes.append(amb.check.message)
         notes.append(prose(ident.message, zero_based_outputs=True))
         if validate and ident.model is not None and square:
-            say.phase = "validation"
+            say.enter("validation")
             say(f"outputs off for {settle:g} s, then a fresh two-input PRBS")
             board.safe()
             board.wait(settle)
@@ -615,12 +626,12 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
             (out / "identified_model.json").write_text(json.dumps(
                 model_to_dict(ident.model, **labels), indent=1) + "\n")
         if control and ident.model is not None and square:
-            say.phase = "design"
+            say.enter("design")
             say("controllers from the identified model")
             design = design_controllers(ident.model, **labels, **dict(design_options or {}))
             steps["design"] = design
             notes.append(f"design: {prose(design.message)}")
-            say.phase = "control"
+            say.enter("control")
             cboard = board if control_board is None else control_board
             say.use(cboard)
             if cboard is board:
@@ -647,7 +658,7 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
     wall = time.monotonic() - t_wall
     steps["link"] = LinkStep(dev, wall, board.stats(),
                              bool(getattr(board.emulator, "lockstep", False)))
-    say.phase = "report"
+    say.enter("report")
     say("writing the report")
     md, ht, figures = build_report(steps, out, title)
     amb, idstep = steps.get("ambient"), steps.get("identification")

@@ -201,7 +201,8 @@ def _nyquist_figure(step, path):
         if c["identified"] is not None:
             ax.plot(c["identified"].real, c["identified"].imag, "--", label="identified FOPDT")
         for kind, g in c["points"]:
-            ax.plot(g.real, g.imag, "o", ms=6, label=f"measured: {kind} relay")
+            name = {"fo_integrator": "FO-integrator"}.get(kind, kind)
+            ax.plot(g.real, g.imag, "o", ms=6, label=f"measured: {name} relay")
         ax.axhline(0, color="0.6", lw=0.6)
         ax.axvline(0, color="0.6", lw=0.6)
         ax.set(title=c["label"], xlabel="Re G (degC/count)", ylabel="Im G (degC/count)")
@@ -258,7 +259,8 @@ def report_identification(rep, step, out):
              f"latency {s['latency_s']:g} s)" if s else "") + ". " + NEGATIVE_GAIN_NOTE)
     rep.table(["element", "relay", "omega (rad/s)", "|G| (degC/count)", "arg G (deg)",
                "|G| true", "arg G true (deg)"],
-              [[r[0], r[1], *[_g(v) for v in r[2:]]] for r in step.points])
+              [[r[0], {"fo_integrator": "FO integrator"}.get(r[1], r[1]),
+                *[_g(v) for v in r[2:]]] for r in step.points])
     if step.nyquist:
         figures.append(_nyquist_figure(step, out / "nyquist.png"))
         rep.image(figures[-1], "Nyquist plots: measured relay points, the identified FOPDT and "

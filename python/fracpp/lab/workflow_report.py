@@ -509,10 +509,12 @@ def report_link(rep, link):
                          ("frames_sent", "frames_received", "crc_errors", "retries", "timeouts")
                          if k in st)
     if link.lockstep:
+        errors = ", ".join(f"{k.replace('_', ' ')} {st[k]}" for k in
+                           ("crc_errors", "retries", "timeouts") if k in st)
         rep.p(f"{link.device_seconds:.0f} s of device time, the emulator in lockstep with the "
-              f"host (the host's wall time and link latencies are left out here, so that the "
-              f"report is the same on every machine but for the MPC solve times). Link "
-              f"counters: {counters}.")
+              f"host (the host's wall time, frame counts and link latencies are left out here, "
+              f"so that the report is the same on every machine but for the MPC solve times). "
+              f"Link errors: {errors}.")
         return []
     rep.p(f"{link.device_seconds:.0f} s of device time in {link.wall_seconds:.1f} s wall. Link "
           f"counters: {counters}"

@@ -191,7 +191,7 @@ class _TickPlatform(BoardPlatform):
         return out
 
 
-def _segment_metrics(t, y, r, y_start, band_s, load, period):
+def _segment_metrics(t, y, r, y_start, load, period):
     on = t >= 0
     t, y, r = t[on], y[on], r[on]
     iae = float(np.sum(np.abs(y - r)) * period)
@@ -221,7 +221,7 @@ def _analyse(run, scenario, period, smooth=2.0):
                 continue
             y_start = float(run.baseline_c[i] if name == "step" else scenario.reference[i])
             row.append(_segment_metrics(t[sl] - a, y[sl, i], run.reference[sl, i], y_start,
-                                        0.02, name == "load", period))
+                                        name == "load", period))
         segs[name] = row
     err = np.abs(y[on] - run.reference[on])
     iae = np.sum(err, axis=0) * period

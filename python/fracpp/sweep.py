@@ -21,6 +21,7 @@ Examples
 import contextlib
 import csv
 import hashlib
+import importlib.util
 import itertools
 import json
 import math
@@ -39,6 +40,9 @@ try:
     import pandas as _pd
 except ImportError:  # pragma: no cover
     _pd = None
+
+# Parquet checkpoints need pyarrow (through pandas); found, not imported, here.
+_HAS_PYARROW = importlib.util.find_spec("pyarrow") is not None
 
 try:
     from tqdm.auto import tqdm as _tqdm
@@ -155,12 +159,20 @@ def _decode(obj):
     return obj
 
 
-class _Checkpoint:
-    """A folder of finished chunks: ``chunk_<k>.csv`` (case, ok, error, value as JSON) and a
-    manifest naming the study (number of cases, chunk size, a hash of the cases and the seed).
+def _parquet():
+    """Checkpoints are written as Parquet when pandas and pyarrow are both installed."""
+    return _pd is not None and _HAS_PYARROW
 
-    Floats are written by ``json`` as their shortest round-trip repr, so a chunk read back is
-    bit-identical to the one computed.
+
+class _Checkpoint:
+    """A folder of finished chunks and a manifest naming the study (number of cases, chunk size,
+    a hash of the cases and the seed).
+
+    A chunk is ``chunk_<k>.parquet`` when pandas and pyarrow are installed, ``chunk_<k>.csv``
+    otherwise, with the columns case, ok, error and value (as JSON). Either format is read back,
+    so a study started without pyarrow resumes with it and the other way round. Floats are
+    written by ``json`` as their shortest round-trip repr, so a chunk read back is bit-identical
+    to the one computed.
     """
 
     def __init__(self, folder, fingerprint):
@@ -177,11 +189,16 @@ class _Checkpoint:
             with open(path, "w") as f:
                 json.dump(fingerprint, f)
 
-    def _path(self, k):
-        return os.path.join(self.folder, f"chunk_{k:06d}.csv")
+    def _path(self, k, ext):
+        return os.path.join(self.folder, f"chunk_{k:06d}.{ext}")
 
     def load(self, k):
-        path = self._path(k)
+        path = self._path(k, "parquet")
+        if os.path.exists(path) and _parquet():
+            df = _pd.read_parquet(path, engine="pyarrow")
+            return [(bool(ok), str(error), _decode(json.loads(value)))
+                    for ok, error, value in zip(df["ok"], df["error"], df["value"])]
+        path = self._path(k, "csv")
         if not os.path.exists(path):
             return None
         with open(path, newline="") as f:
@@ -189,13 +206,21 @@ class _Checkpoint:
         return [(row["ok"] == "1", row["error"], _decode(json.loads(row["value"]))) for row in rows]
 
     def save(self, k, start, rows):
-        tmp = self._path(k) + ".part"
-        with open(tmp, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["case", "ok", "error", "value"])
-            for j, (ok, error, value) in enumerate(rows):
-                w.writerow([start + j, int(ok), error, json.dumps(_encode(value))])
-        os.replace(tmp, self._path(k))
+        if _parquet():
+            path = self._path(k, "parquet")
+            df = _pd.DataFrame({"case": [start + j for j in range(len(rows))],
+                                "ok": [bool(ok) for ok, _, _ in rows],
+                                "error": [error for _, error, _ in rows],
+                                "value": [json.dumps(_encode(value)) for _, _, value in rows]})
+            df.to_parquet(path + ".part", engine="pyarrow", index=False)
+        else:
+            path = self._path(k, "csv")
+            with open(path + ".part", "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(["case", "ok", "error", "value"])
+                for j, (ok, error, value) in enumerate(rows):
+                    w.writerow([start + j, int(ok), error, json.dumps(_encode(value))])
+        os.replace(path + ".part", path)
 
 
 def _fingerprint(cases, chunk, seed):
@@ -312,8 +337,9 @@ def map(fn, cases, client=None, address=None, chunk=None, seed=None, progress=Tr
         A progress bar over chunks (tqdm when installed, else a line on stderr) and the dashboard
         link; False prints nothing.
     checkpoint : str or path, optional
-        Folder of finished chunks (CSV, see ``_Checkpoint``): chunks already there are read, not
-        computed, so an interrupted study resumes; a folder of another study raises ValueError.
+        Folder of finished chunks (Parquet when pandas and pyarrow are installed, CSV otherwise;
+        see ``_Checkpoint``): chunks already there are read, not computed, so an interrupted
+        study resumes; a folder of another study raises ValueError.
     processes : bool, optional
         For the local cluster started without ``client``/``address``: worker processes instead of
         threads (for computations that hold the GIL).

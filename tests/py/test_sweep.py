@@ -98,10 +98,19 @@ def test_a_failing_case_is_a_row_with_its_message(client):
     np.testing.assert_array_equal(ok.loc[ok["x"] == 0.0, "value"], [1.0, 1.0])
 
 
-def test_checkpoint_resume_gives_the_uninterrupted_table(client, tmp_path, monkeypatch):
+@pytest.mark.parametrize("fmt", ["parquet", "csv"])
+def test_checkpoint_resume_gives_the_uninterrupted_table(client, tmp_path, monkeypatch, fmt):
+    # Parquet with pandas and pyarrow (both in the test extra), CSV with pandas hidden.
     grid = {"alpha": [0.4, 0.6, 0.8, 1.0, 1.2], "x": [0.5, 2.0, 8.0]}
     full = sweep.map(ml_value, grid, client=client, chunk=2, progress=False,
                      checkpoint=tmp_path / "full").table
+
+    def run(fn, folder):
+        with monkeypatch.context() as m:
+            if fmt == "csv":
+                m.setattr(sweep, "_pd", None)
+            return sweep.map(fn, grid, client=client, chunk=2, progress=False, checkpoint=folder)
+
     # Ctrl-C reaches the client after 3 chunks are saved.
     save = sweep._Checkpoint.save
     saves = []
@@ -115,10 +124,11 @@ def test_checkpoint_resume_gives_the_uninterrupted_table(client, tmp_path, monke
     folder = tmp_path / "resumed"
     monkeypatch.setattr(sweep._Checkpoint, "save", interrupting_save)
     with pytest.raises(KeyboardInterrupt):
-        sweep.map(ml_value, grid, client=client, chunk=2, progress=False, checkpoint=folder)
+        run(ml_value, folder)
     monkeypatch.setattr(sweep._Checkpoint, "save", save)
-    saved = len([f for f in os.listdir(folder) if f.startswith("chunk_") and f.endswith(".csv")])
-    assert saved == 3
+    chunks = [f for f in os.listdir(folder) if f.startswith("chunk_")]
+    assert len(chunks) == 3 and all(f.endswith(f".{fmt}") for f in chunks)
+    saved = len(chunks)
     missing = 15 - sum(min(2, 15 - 2 * k) for k in saves)
     log = tmp_path / "calls"
     log.mkdir()
@@ -130,15 +140,30 @@ def test_checkpoint_resume_gives_the_uninterrupted_table(client, tmp_path, monke
     def calls():
         return len(os.listdir(log))
 
-    res = sweep.map(counted, grid, client=client, chunk=2, progress=False, checkpoint=folder)
+    res = run(counted, folder)
     assert (res.loaded, res.computed) == (saved, 8 - saved)
     assert calls() == missing
     pd.testing.assert_frame_equal(res.table, full)
-    again = sweep.map(counted, grid, client=client, chunk=2, progress=False, checkpoint=folder)
+    again = run(counted, folder)
     assert (again.loaded, again.computed) == (8, 0) and calls() == missing
     pd.testing.assert_frame_equal(again.table, full)
     with pytest.raises(ValueError, match="checkpoint"):
         sweep.map(ml_value, grid, client=client, chunk=3, progress=False, checkpoint=folder)
+
+
+def test_a_csv_checkpoint_resumes_with_parquet_available(client, tmp_path, monkeypatch):
+    grid = {"alpha": [0.5, 1.0], "x": [1.0, 2.0, 3.0]}
+    full = sweep.map(ml_value, grid, client=client, chunk=2, progress=False).table
+    folder = tmp_path / "mixed"
+    with monkeypatch.context() as m:
+        m.setattr(sweep, "_pd", None)
+        sweep.map(ml_value, grid, client=client, chunk=2, progress=False, checkpoint=folder)
+    os.remove(folder / "chunk_000001.csv")
+    res = sweep.map(ml_value, grid, client=client, chunk=2, progress=False, checkpoint=folder)
+    assert (res.loaded, res.computed) == (2, 1)
+    assert sorted(os.listdir(folder)) == ["chunk_000000.csv", "chunk_000001.parquet", "chunk_000002.csv",
+                                          "manifest.json"]
+    pd.testing.assert_frame_equal(res.table, full)
 
 
 def test_seeds_do_not_depend_on_workers_or_chunks(client):

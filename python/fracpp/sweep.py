@@ -10,6 +10,10 @@ a checkpoint folder so that an interrupted study resumes where it stopped.
 ``import fracpp`` does not import this module nor Dask: ``import fracpp.sweep`` does (Dask is the
 optional extra ``fracpp[distributed]``).
 
+The ready studies of :mod:`fracpp.sweep_studies` (:func:`inverse_response_map`,
+:func:`identification_monte_carlo`, :func:`robustness`, :func:`tuning_grid` and their result
+classes) are reachable from here too, imported on first use.
+
 Examples
 --------
 >>> import fracpp, fracpp.sweep
@@ -49,7 +53,11 @@ try:
 except ImportError:
     _tqdm = None
 
-__all__ = ["map", "cases_of", "case_rng", "local_cluster", "SweepResult"]
+# The ready studies of fracpp.sweep_studies, re-exported by __getattr__ below.
+_STUDIES = ("StudyResult", "InverseResponseMap", "inverse_response_map", "IdentificationMonteCarlo",
+            "identification_monte_carlo", "RobustnessStudy", "robustness", "TuningGrid", "tuning_grid")
+
+__all__ = ["map", "cases_of", "case_rng", "local_cluster", "SweepResult", *_STUDIES]
 
 _MANIFEST = "manifest.json"
 
@@ -467,3 +475,15 @@ def _fill(vals):
 def _is_object(vals):
     return any(isinstance(v, (np.ndarray, dict)) for v in vals)
 
+
+def __getattr__(name):
+    """The ready studies, from :mod:`fracpp.sweep_studies` (which builds on this module) on first
+    use (PEP 562)."""
+    if name in _STUDIES:
+        from . import sweep_studies
+        return getattr(sweep_studies, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_STUDIES))

@@ -292,6 +292,8 @@ class IdentificationMonteCarlo(StudyResult):
     variants : list of str
         The relay variants' names (the ``variant`` column).
     noise_levels : ndarray
+    identified : tuple of str
+        The parameters the study identified (K is given when ``known_gain``, alpha when fixed).
     sweep : SweepResult
         Columns ``plant, variant, noise, replicate``, the identified ``K, T, alpha, L``, their
         relative errors ``K_error, ...`` (``(identified - true) / true``; the absolute error
@@ -300,16 +302,19 @@ class IdentificationMonteCarlo(StudyResult):
         relay that did not oscillate or an identification that failed, with the reason).
     """
 
-    def __init__(self, sweep, plants, variants, noise_levels):
+    def __init__(self, sweep, plants, variants, noise_levels, identified):
         super().__init__(sweep)
         self.plants = plants
         self.variants = variants
         self.noise_levels = noise_levels
+        self.identified = identified
 
-    def plot(self, parameters=_FOPDT):
-        """Box plots of the relative identification errors (percent) per noise level, one panel
-        per parameter, one box per relay variant and noise level. Returns the figure."""
+    def plot(self, parameters=None):
+        """Box plots of the identification errors (percent; L's absolute where the true L is 0)
+        per noise level, one panel per parameter (default those identified), one box per relay
+        variant and noise level. Returns the figure."""
         plt = _plt()
+        parameters = self.identified if parameters is None else tuple(parameters)
         rec = self.sweep.to_numpy()
         fig, axes = plt.subplots(1, len(parameters), figsize=(3.2 * len(parameters), 3.6), squeeze=False)
         noise = np.array(rec["noise"], dtype=float)
@@ -425,7 +430,9 @@ def identification_monte_carlo(plant, relays, noise_levels, seeds, seed=0, dt=0.
     cases = {"plant": list(range(len(plants))), "variant": list(variants), "noise": levels.tolist(),
              "replicate": list(range(int(seeds)))}
     res = sweep_map(fn, cases, seed=seed, **sweep_options)
-    return IdentificationMonteCarlo(res, plants, list(variants), levels)
+    given = ("K",) * bool(known_gain) + ("alpha",) * (alpha is not None)
+    identified = tuple(k for k in _FOPDT if k not in given)
+    return IdentificationMonteCarlo(res, plants, list(variants), levels, identified)
 
 
 # robustness
@@ -555,7 +562,9 @@ def robustness(controller, plant, perturbations, n, seed=0, distribution="unifor
         figures are NaN.
     **sweep_options
         ``client``, ``address``, ``chunk``, ``progress``, ``checkpoint``, ``processes`` of
-        :func:`fracpp.sweep.map`.
+        :func:`fracpp.sweep.map`. ``processes`` defaults to True here: the loop analysis holds the
+        GIL (unlike the inverse-Laplace and relay computations), so a local cluster of threads
+        would not scale.
 
     Returns
     -------
@@ -588,6 +597,7 @@ def robustness(controller, plant, perturbations, n, seed=0, distribution="unifor
     nominal = _loop_metrics(G0, controller, t, tol)
     fn = functools.partial(_robustness_case, nominal=nominal_plant, perturbations=spec, controller=controller,
                            t=t, tol=float(tol))
+    sweep_options.setdefault("processes", True)
     res = sweep_map(fn, {"plant": list(range(int(n)))}, seed=seed, **sweep_options)
     return RobustnessStudy(res, nominal_plant, nominal, controller, t)
 
@@ -696,7 +706,7 @@ def tuning_grid(plant, omega_c, phase_margin, controller="fopi", flat_phase=True
         Accepted error estimate of the step responses; above it the step figures are NaN.
     **sweep_options
         ``client``, ``address``, ``chunk``, ``progress``, ``checkpoint``, ``processes`` of
-        :func:`fracpp.sweep.map`.
+        :func:`fracpp.sweep.map`; ``processes`` defaults to True, as in :func:`robustness`.
 
     Returns
     -------
@@ -706,7 +716,7 @@ def tuning_grid(plant, omega_c, phase_margin, controller="fopi", flat_phase=True
     ------
     ValueError
         For a plant that is no FOPDT, non-positive crossovers, phase margins outside (0, 180), an
-        unknown controller.
+        unknown controller, ``tol`` <= 0.
 
     Examples
     --------
@@ -723,11 +733,14 @@ def tuning_grid(plant, omega_c, phase_margin, controller="fopi", flat_phase=True
         raise ValueError(f"omega_c must be a non-empty list of finite frequencies > 0, got {omega_c!r}")
     if pm.ndim != 1 or pm.size == 0 or not np.all((pm > 0) & (pm < 180)):
         raise ValueError(f"phase_margin must be a non-empty list of degrees in (0, 180), got {phase_margin!r}")
+    if not (isinstance(tol, (int, float)) and tol > 0):
+        raise ValueError(f"tol must be > 0, got {tol!r}")
     if timepts is None:
         t = np.linspace(0.0, 3.0 * (p["L"] + 2.0 * math.pi / float(wc.min())), 1000)
     else:
         t = _times(timepts)
     fn = functools.partial(_tuning_case, plant=p, controller=controller, flat_phase=bool(flat_phase), t=t,
                            tol=float(tol))
+    sweep_options.setdefault("processes", True)
     res = sweep_map(fn, {"omega_c": wc, "phase_margin": pm}, **sweep_options)
     return TuningGrid(res, wc, pm, p, t)

@@ -116,6 +116,7 @@ def test_identification_monte_carlo_against_the_true_plant(client):
                                          dt=0.01, noise=0.02, seed=int(rng.integers(0, 2 ** 31 - 1)), t_max=300.0)
     f = fracpp.identify.fopdt_from_relays(r, K=12.8, alpha=1.0)
     assert df.loc[2, "T"] == f.T and df.loc[2, "L"] == f.L
+    assert mc.identified == ("T", "L")
     assert isinstance(mc.plot(), matplotlib.figure.Figure)
 
 
@@ -240,6 +241,7 @@ def test_tuning_grid_phase_margins_against_numpy_bode_data(client):
     (lambda: sweep.tuning_grid(FO_PLANT, [0.0], [50.0]), "omega_c"),
     (lambda: sweep.tuning_grid(FO_PLANT, [0.2], [180.0]), "phase_margin"),
     (lambda: sweep.tuning_grid(FO_PLANT, [0.2], [50.0], controller="pid"), "controller"),
+    (lambda: sweep.tuning_grid(FO_PLANT, [0.2], [50.0], tol=0.0), "tol"),
 ])
 def test_bad_input_raises_value_error_naming_the_parameter(call, match):
     with pytest.raises(ValueError, match=match):

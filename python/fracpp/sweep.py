@@ -10,6 +10,10 @@ a checkpoint folder so that an interrupted study resumes where it stopped.
 ``import fracpp`` does not import this module nor Dask: ``import fracpp.sweep`` does (Dask is the
 optional extra ``fracpp[distributed]``).
 
+The ready studies of :mod:`fracpp.sweep_studies` (:func:`inverse_response_map`,
+:func:`identification_monte_carlo`, :func:`robustness`, :func:`tuning_grid` and their result
+classes) are reachable from here too, imported on first use.
+
 Examples
 --------
 >>> import fracpp, fracpp.sweep
@@ -21,6 +25,7 @@ Examples
 import contextlib
 import csv
 import hashlib
+import importlib.util
 import itertools
 import json
 import math
@@ -40,12 +45,19 @@ try:
 except ImportError:  # pragma: no cover
     _pd = None
 
+# Parquet checkpoints need pyarrow (through pandas); found, not imported, here.
+_HAS_PYARROW = importlib.util.find_spec("pyarrow") is not None
+
 try:
     from tqdm.auto import tqdm as _tqdm
 except ImportError:
     _tqdm = None
 
-__all__ = ["map", "cases_of", "case_rng", "local_cluster", "SweepResult"]
+# The ready studies of fracpp.sweep_studies, re-exported by __getattr__ below.
+_STUDIES = ("StudyResult", "InverseResponseMap", "inverse_response_map", "IdentificationMonteCarlo",
+            "identification_monte_carlo", "RobustnessStudy", "robustness", "TuningGrid", "tuning_grid")
+
+__all__ = ["map", "cases_of", "case_rng", "local_cluster", "SweepResult", *_STUDIES]
 
 _MANIFEST = "manifest.json"
 
@@ -155,12 +167,20 @@ def _decode(obj):
     return obj
 
 
-class _Checkpoint:
-    """A folder of finished chunks: ``chunk_<k>.csv`` (case, ok, error, value as JSON) and a
-    manifest naming the study (number of cases, chunk size, a hash of the cases and the seed).
+def _parquet():
+    """Checkpoints are written as Parquet when pandas and pyarrow are both installed."""
+    return _pd is not None and _HAS_PYARROW
 
-    Floats are written by ``json`` as their shortest round-trip repr, so a chunk read back is
-    bit-identical to the one computed.
+
+class _Checkpoint:
+    """A folder of finished chunks and a manifest naming the study (number of cases, chunk size,
+    a hash of the cases and the seed).
+
+    A chunk is ``chunk_<k>.parquet`` when pandas and pyarrow are installed, ``chunk_<k>.csv``
+    otherwise, with the columns case, ok, error and value (as JSON). Either format is read back,
+    so a study started without pyarrow resumes with it and the other way round. Floats are
+    written by ``json`` as their shortest round-trip repr, so a chunk read back is bit-identical
+    to the one computed.
     """
 
     def __init__(self, folder, fingerprint):
@@ -177,11 +197,16 @@ class _Checkpoint:
             with open(path, "w") as f:
                 json.dump(fingerprint, f)
 
-    def _path(self, k):
-        return os.path.join(self.folder, f"chunk_{k:06d}.csv")
+    def _path(self, k, ext):
+        return os.path.join(self.folder, f"chunk_{k:06d}.{ext}")
 
     def load(self, k):
-        path = self._path(k)
+        path = self._path(k, "parquet")
+        if os.path.exists(path) and _parquet():
+            df = _pd.read_parquet(path, engine="pyarrow")
+            return [(bool(ok), str(error), _decode(json.loads(value)))
+                    for ok, error, value in zip(df["ok"], df["error"], df["value"])]
+        path = self._path(k, "csv")
         if not os.path.exists(path):
             return None
         with open(path, newline="") as f:
@@ -189,13 +214,21 @@ class _Checkpoint:
         return [(row["ok"] == "1", row["error"], _decode(json.loads(row["value"]))) for row in rows]
 
     def save(self, k, start, rows):
-        tmp = self._path(k) + ".part"
-        with open(tmp, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["case", "ok", "error", "value"])
-            for j, (ok, error, value) in enumerate(rows):
-                w.writerow([start + j, int(ok), error, json.dumps(_encode(value))])
-        os.replace(tmp, self._path(k))
+        if _parquet():
+            path = self._path(k, "parquet")
+            df = _pd.DataFrame({"case": [start + j for j in range(len(rows))],
+                                "ok": [bool(ok) for ok, _, _ in rows],
+                                "error": [error for _, error, _ in rows],
+                                "value": [json.dumps(_encode(value)) for _, _, value in rows]})
+            df.to_parquet(path + ".part", engine="pyarrow", index=False)
+        else:
+            path = self._path(k, "csv")
+            with open(path + ".part", "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(["case", "ok", "error", "value"])
+                for j, (ok, error, value) in enumerate(rows):
+                    w.writerow([start + j, int(ok), error, json.dumps(_encode(value))])
+        os.replace(path + ".part", path)
 
 
 def _fingerprint(cases, chunk, seed):
@@ -312,8 +345,9 @@ def map(fn, cases, client=None, address=None, chunk=None, seed=None, progress=Tr
         A progress bar over chunks (tqdm when installed, else a line on stderr) and the dashboard
         link; False prints nothing.
     checkpoint : str or path, optional
-        Folder of finished chunks (CSV, see ``_Checkpoint``): chunks already there are read, not
-        computed, so an interrupted study resumes; a folder of another study raises ValueError.
+        Folder of finished chunks (Parquet when pandas and pyarrow are installed, CSV otherwise;
+        see ``_Checkpoint``): chunks already there are read, not computed, so an interrupted
+        study resumes; a folder of another study raises ValueError.
     processes : bool, optional
         For the local cluster started without ``client``/``address``: worker processes instead of
         threads (for computations that hold the GIL).
@@ -441,3 +475,15 @@ def _fill(vals):
 def _is_object(vals):
     return any(isinstance(v, (np.ndarray, dict)) for v in vals)
 
+
+def __getattr__(name):
+    """The ready studies, from :mod:`fracpp.sweep_studies` (which builds on this module) on first
+    use (PEP 562)."""
+    if name in _STUDIES:
+        from . import sweep_studies
+        return getattr(sweep_studies, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_STUDIES))

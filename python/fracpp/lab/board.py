@@ -25,10 +25,13 @@ from .historian import Historian
 from .loop import RealTimeLoop
 
 __all__ = ["connect", "find_ports", "Board", "Channel", "NoPortError", "ClockRateWarning",
-           "check_clock", "SUPPORTED_FIRMWARE_MAJOR"]
+           "check_clock", "SUPPORTED_FIRMWARE_MAJOR", "HOST_MARGIN_S"]
 
 SUPPORTED_FIRMWARE_MAJOR = 1
 PORT_ENV = "FRACPP_PORT"
+#: Wall seconds of host lateness (an fsync, the scheduler on a loaded machine, a garbage
+#: collection) that a lease covers beyond its three periods (:meth:`Board.lease_for`).
+HOST_MARGIN_S = 0.1
 
 
 class NoPortError(_peltier.PeltierError):
@@ -315,7 +318,9 @@ def connect(port=None, speed=1.0, baud=250000, timeout=0.05, retries=3, boot_wai
         raise
     try:
         if lockstep:
-            return Board(client, speed=speed, emulator=emu, clock=emu.clock, sleep=emu.sleep)
+            # the device clock stands still while the host is late: no margin to cover
+            return Board(client, speed=speed, emulator=emu, clock=emu.clock, sleep=emu.sleep,
+                         host_margin=0.0)
         board = Board(client, speed=speed, emulator=emu)
         clock_check = float(clock_check)
         if not (math.isfinite(clock_check) and clock_check >= 0):
@@ -354,6 +359,9 @@ class Board:
         Terminated by :meth:`close`.
     clock, sleep : callables
         ``time.monotonic`` and ``time.sleep`` (injectable for tests with a virtual clock).
+    host_margin : float
+        Wall seconds of host lateness every lease covers (:meth:`lease_for`; default
+        :data:`HOST_MARGIN_S`, 0 in lockstep, where the device clock waits for the host).
 
     Attributes
     ----------
@@ -363,11 +371,16 @@ class Board:
         What failed while zeroing/disarming at close (normally empty).
     """
 
-    def __init__(self, client, speed=1.0, emulator=None, clock=time.monotonic, sleep=time.sleep):
+    def __init__(self, client, speed=1.0, emulator=None, clock=time.monotonic, sleep=time.sleep,
+                 host_margin=HOST_MARGIN_S):
         self.client = client
         self.clock = clock
         self.sleep = sleep
         self.speed = float(speed)
+        host_margin = float(host_margin)
+        if not (math.isfinite(host_margin) and host_margin >= 0):
+            raise ValueError(f"host_margin must be >= 0 (wall s), got {host_margin}")
+        self.host_margin = host_margin
         self.emulator = emulator
         self.closed = False
         self.shutdown_problems = []
@@ -393,8 +406,17 @@ class Board:
         return getattr(self.client, "port", None)
 
     def lease_for(self, period):
-        """A lease covering ``period`` device seconds three times over, within the device bounds."""
-        ms = int(math.ceil(3000.0 * float(period)))
+        """A lease covering ``period`` device seconds three times over and :attr:`host_margin`
+        wall seconds of host lateness, within the device bounds.
+
+        Against a board (``speed`` 1) three periods decide for any period above 34 ms. Against
+        an emulator ``speed`` times faster, three periods are ``3 period / speed`` wall seconds
+        (15 ms for 0.5 s at x100), less than an fsync or a scheduling delay on a loaded host
+        takes: every such hiccup let the lease lapse and cut the outputs for a moment, and an
+        identification step lost part of its input (K 8 % low). The margin keeps the lease
+        above such hiccups; a host that dies still stops the Peltiers within the lease.
+        """
+        ms = int(math.ceil(1000.0 * max(3.0 * float(period), self.host_margin * self.speed)))
         return int(min(max(ms, self.lease_min_ms), self.lease_max_ms))
 
     def _u(self, u1, u2):

@@ -8,9 +8,13 @@ a file)::
     0.000000,1234,57,3,0,0,0,0,22.02,...
 
 The first line is ``# fracpp-lab `` followed by the metadata as one line of JSON; the rest is
-plain CSV that any reader accepts with ``comment="#"``. Rows are buffered and written in batches;
-:meth:`Historian.flush` (called on close, on exceptions through the context manager, and every
-``batch`` rows) puts them on disk, so a fault or a Ctrl-C never loses the data recorded so far.
+plain CSV that any reader accepts with ``comment="#"``. Rows are buffered and written in batches:
+every ``batch`` rows they go to the operating system (a host that is killed loses at most the
+rows of the batch it was filling), and :meth:`Historian.close` (also on exceptions through the
+context manager) writes the rest and syncs the file to the disk (fsync), so a fault or a Ctrl-C
+never loses the data recorded so far. The batches are not synced one by one: an fsync can take
+tens of milliseconds on a busy disk, which in a real-time loop is a late tick, and against an
+emulator at x100 seconds of device time.
 """
 from __future__ import annotations
 
@@ -142,20 +146,22 @@ class Historian:
             self.flush()
 
     def flush(self):
-        """Write the buffered rows and push them to the operating system (fsync)."""
+        """Write the buffered rows and hand them to the operating system (they survive the
+        host process; :meth:`close` also syncs them to the disk)."""
         if self._rows and not self.closed:
             self._writer.writerows(self._rows)
             self.rows_written += len(self._rows)
             self._rows = []
         if not self.closed:
             self._file.flush()
-            os.fsync(self._file.fileno())
 
     def close(self):
-        """Flush, close, and write the Parquet copy if enabled. Returns the CSV path."""
+        """Flush, sync to the disk (fsync), close, and write the Parquet copy if enabled.
+        Returns the CSV path."""
         if self.closed:
             return self.path
         self.flush()
+        os.fsync(self._file.fileno())
         self._file.close()
         self.closed = True
         want = self._parquet
@@ -192,6 +198,9 @@ class Historian:
 def load_run(path):
     """Read a historian CSV: ``(metadata dict, {column: numpy array})``.
 
+    A record whose last row was cut short (the host died while the operating system wrote a
+    batch) ends at the last whole row.
+
     Raises
     ------
     ValueError
@@ -203,8 +212,13 @@ def load_run(path):
         if not first.startswith(METADATA_PREFIX):
             raise ValueError(f"path {path} is not a fracpp lab record (no metadata line)")
         meta = json.loads(first[len(METADATA_PREFIX):])
-        rows = list(csv.reader(io.StringIO(f.read())))
-    header, data = rows[0], rows[1:]
+        text = f.read()
+    if text and not text.endswith("\n"):
+        # a host killed while the operating system wrote a batch leaves a row cut short: the
+        # record ends at the last whole row
+        text = text[: text.rfind("\n") + 1]
+    rows = list(csv.reader(io.StringIO(text)))
+    header, data = (rows[0], rows[1:]) if rows else (list(COLUMNS), [])
     cols = {}
     for k, name in enumerate(header):
         vals = [r[k] for r in data]

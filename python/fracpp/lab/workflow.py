@@ -49,10 +49,17 @@ class PlatformElement:
     step_fit: object = None
 
 
-def _fit_step(source, ys, times, t_start, u0):
+def _fit_step(source, ys, times, t_start, u0, applied=None, expired=None):
     """FOPDT fit (:func:`fracpp.identify.fit_fopdt`) of the step from rest to ``u0``: the output
     deviations ``ys`` at the source's sample times (device clock, resampled onto the nominal
-    grid) or, without them, at ``k dt``. Returns the FitResult, per PWM count."""
+    grid) or, without them, at ``k dt``. Returns the FitResult, per PWM count.
+
+    ``applied``, ``expired``: the input the device reported at each sample and its
+    lease_expired flag (``Sample.applied``, ``Sample.lease_expired``). Where the input was not
+    ``u0`` (a lease that ran out while the host was late, an interlock) the data is not a step,
+    and the fit takes the input the device applied: each sample's value back to the one before,
+    except that after an expired lease ``u0`` held until the lease (``source.lease_ms``, set
+    with the command just after the sample before) ran out."""
 
     n = len(ys)
     dt = float(source.dt)
@@ -62,7 +69,18 @@ def _fit_step(source, ys, times, t_start, u0):
         t_rel = dt * np.arange(1, n + 1)
     t_u = dt * np.arange(n + 1)
     y_u = np.interp(t_u, np.r_[0.0, t_rel], np.r_[0.0, np.asarray(ys, dtype=float)])
-    return fit_fopdt(t_u, y_u / u0)
+    u = None
+    if applied is not None and np.any(np.asarray(applied) != round(u0)):
+        # u[i] holds over [t_u[i], t_u[i + 1]): the value of the first sample after its middle
+        mid = t_u[:-1] + 0.5 * dt
+        k = np.minimum(np.searchsorted(t_rel, mid), n - 1)
+        u = np.asarray(applied, dtype=float)[k]
+        lease = getattr(source, "lease_ms", None)
+        if expired is not None and lease is not None:
+            held = np.asarray(expired, dtype=bool)[k] & (mid < np.r_[0.0, t_rel][k] + lease / 1e3)
+            u[held] = u0
+        u = np.r_[u, u[-1]] / u0
+    return fit_fopdt(t_u, y_u / u0, u)
 
 
 def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2,
@@ -91,9 +109,11 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     t_start = getattr(source, "time", None)
     n1 = max(int(round(precondition / source.dt)), 10)
     ys, times = np.empty(n1), []
+    before = len(getattr(source, "samples", ()))
     for k in range(n1):
         ys[k] = source.step(u0)
         times.append(getattr(source, "time", None))
+    applied, expired = _applied(source, before, n1)
     K_tail = (float(np.mean(ys[-max(n1 // 10, 1):])) - y0) / u0
     # the relays follow at once (in real time a pause would let the lease lapse and the plate
     # drift); the hysteresis needs only a rough K, the step is fitted afterwards
@@ -103,16 +123,20 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     if failure:
         return PlatformElement(output, input, False, failure, None, experiments, K_tail,
                                float("nan"), eps)
-    step = _fit_step(source, ys - y0, times, t_start, u0)
+    step = _fit_step(source, ys - y0, times, t_start, u0, applied, expired)
+    off = 0 if applied is None else int(np.count_nonzero(applied != round(u0)))
+    off_note = (f"; the device applied another input than u0 at {off} of the step's {n1} "
+                "samples (a lease that ran out or an interlock): fitted with the applied input"
+                if off else "")
     if step.success:
         K = float(step.params["K"])
         k_note = (f"K {K:.4g} from the FOPDT fit of the step to u0 = {u0:g} (its T "
                   f"{step.params['T']:.3g}, alpha {step.params['alpha']:.3g}, L "
-                  f"{step.params['L']:.3g}; the step's last tenth gives {K_tail:.4g})")
+                  f"{step.params['L']:.3g}; the step's last tenth gives {K_tail:.4g}{off_note})")
     else:
         K = K_tail
         k_note = (f"K {K:.4g} from the last tenth of the step to u0 = {u0:g} (the step fit "
-                  f"failed: {step.message})")
+                  f"failed: {step.message}{off_note})")
     fit = fopdt_from_relays(*experiments, K=K, refine=refine)
     note = ""
     if not fit.success and not refine:
@@ -125,6 +149,18 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     msg = f"{fit.message}{note}; {k_note}; Shen's ratio {shen:.3g}; hysteresis {eps:.3g} degC"
     return PlatformElement(output, input, bool(fit.success), msg, fit.model,
                            experiments + [fit, step], K, shen, eps, step)
+
+
+def _applied(source, first, n):
+    """``(applied, lease_expired)`` of a board channel's samples ``first .. first + n - 1``
+    (``Sample.applied`` of its input, ``Sample.lease_expired``), or ``(None, None)`` for a
+    source that keeps no samples."""
+    samples = getattr(source, "samples", None)
+    if samples is None or len(samples) != first + n or not hasattr(source, "input"):
+        return None, None
+    step = samples[first:]
+    return (np.array([float(s.applied[source.input]) for s in step]),
+            np.array([bool(s.lease_expired) for s in step]))
 
 
 @dataclass

@@ -1,0 +1,93 @@
+"""Reliability of the platform identification in real time (issue 15): a host that is late.
+
+A real-time run against the emulator at x100 (``make demo``) sees host hiccups of tens of
+milliseconds (an fsync of the record took a median 8 ms, p90 32 ms and up to 190 ms on the
+loaded build machine): seconds of device time. With a lease of three periods (1.5 s at 0.5 s,
+15 ms of wall time) each one let the lease lapse and the device cut the outputs (docs/protocol.md,
+"Lease"), so the step that gives K was not a step. Here the lateness is scripted in lockstep
+(every 50th wait 3 device s longer: a p90 fsync at x100), so the runs are reproducible.
+
+References: the emulator's true heating-branch element (eq. 5.14, ``true_model()``), and the
+device's own record of what it applied (``Sample.applied``, ``lease_expired``).
+"""
+import numpy as np
+import pytest
+
+import fracpp.lab as lab
+from fracpp.identify.mimo import fopdt_parameters
+from fracpp.lab.board import HOST_MARGIN_S
+from fracpp.lab.workflow import _fit_step, true_elements
+
+SPEED, PERIOD, U0 = 100.0, 0.5, -45.0
+STALL, EVERY = 3.0, 50          # device s, and every how many waits
+STEP_S, BASELINE = 300.0, 4     # the workflow's precondition step; samples at rest before it
+
+
+def _step(host_margin, seed=3):
+    """The workflow's step to the operating point on y0 <- u1 through a host late every 50th
+    wait; returns the channel's data and the true element."""
+    # generous link timeouts: a loaded machine can leave the emulator thread unscheduled
+    with lab.connect("emulator", speed=SPEED, in_process=True, seed=seed, lockstep=True,
+                     timeout=0.5, retries=5) as board:
+        board.host_margin = host_margin       # lockstep has none: as a real-time host would
+        sleep, calls = board.sleep, [0]
+
+        def late_sleep(seconds):
+            calls[0] += 1
+            sleep(seconds + (STALL / SPEED if calls[0] % EVERY == 0 else 0.0))
+
+        board.sleep = late_sleep
+        board.arm()
+        ch = board.channel(input=0, output=0, period=PERIOD)
+        y0 = float(np.mean([ch.step(0.0) for _ in range(BASELINE)]))
+        t_start = ch.time
+        ys, times = [], []
+        for _ in range(int(STEP_S / PERIOD)):
+            ys.append(ch.step(U0))
+            times.append(ch.time)
+        step = ch.samples[BASELINE:]
+        truth = fopdt_parameters(true_elements(board.true_model(), [0], [0])[0, 0])
+        lease = board.lease_for(PERIOD)
+    return dict(ch=ch, dy=np.asarray(ys) - y0, times=times, t_start=t_start, truth=truth,
+                applied=np.array([float(s.applied[0]) for s in step]),
+                flags=np.array([bool(s.lease_expired) for s in step]), lease=lease)
+
+
+@pytest.fixture(scope="module")
+def three_periods():
+    return _step(0.0)
+
+
+@pytest.fixture(scope="module")
+def with_margin():
+    return _step(HOST_MARGIN_S)
+
+
+def _K_error(run, device_record=False):
+    record = (run["applied"], run["flags"]) if device_record else (None, None)
+    fit = _fit_step(run["ch"], run["dy"], run["times"], run["t_start"], U0, *record)
+    assert fit.success, fit.message
+    return fit.params["K"] / run["truth"]["K"] - 1.0
+
+
+def test_a_lease_of_three_periods_lapses_at_every_hiccup_and_biases_K(three_periods):
+    run = three_periods
+    assert run["lease"] == 1500
+    # every stall (3 s, twice the lease) shows in the device's record as outputs off
+    expired = np.count_nonzero(run["flags"])
+    assert expired >= (STEP_S / PERIOD) // EVERY - 1
+    assert np.array_equal(run["applied"] == 0.0, run["flags"])
+    # the step taken as a step: K biased low, beyond the 3 % target
+    assert _K_error(run) < -0.03
+
+
+def test_the_step_fitted_with_the_applied_input_gives_K_within_3_percent(three_periods):
+    assert abs(_K_error(three_periods, device_record=True)) < 0.03
+
+
+def test_a_lease_with_the_host_margin_covers_the_hiccups(with_margin):
+    run = with_margin
+    assert run["lease"] == pytest.approx(min(1000 * HOST_MARGIN_S * SPEED, 10000))
+    assert run["lease"] > 1000 * STALL
+    assert not np.any(run["flags"]) and np.all(run["applied"] == U0)
+    assert abs(_K_error(run)) < 0.03

@@ -22,6 +22,7 @@ the seeds (min / max of each error) and the runs outside the target: |K| within 
 from __future__ import annotations
 
 import argparse
+import os
 import tempfile
 import time
 
@@ -112,7 +113,8 @@ def main():
             rows = run(seed, args.speed, args.lockstep)
         except lab.PeltierError as err:
             # a link that broke (the emulator's thread starved past every retry): a failed run
-            print(f"{seed:>4} run ended by {type(err).__name__}: {err}", flush=True)
+            print(f"{seed:>4} run ended by {type(err).__name__}: {err} (load average "
+                  f"{os.getloadavg()[0]:.1f})", flush=True)
             failures.append(seed)
             continue
         for row in rows:
@@ -123,7 +125,8 @@ def main():
             print(f"{seed:>4} {row['name']:<9} {row['K']:>+6.2f}% {row['T']:>+6.2f}% "
                   f"{row['alpha']:>+7.3f} {row['L']:>6.2f} {row['sT']:>+6.1f}% | {ex:>7d} "
                   f"{late:>4d} {gap:>7.2f}{flag}", flush=True)
-        print(f"     ({time.monotonic() - ts:.0f} s wall)", flush=True)
+        print(f"     ({time.monotonic() - ts:.0f} s wall, load average "
+              f"{os.getloadavg()[0]:.1f})", flush=True)
     print(f"\nspread over {len(args.seeds)} seeds ({mode}, x{args.speed:g}; target |K| <= "
           f"{K_TOL:g} %, |T| <= {T_TOL:g} %, |alpha| <= {ALPHA_TOL:g}):")
     print(f"{'element':<9} {'K err min/max':>16} {'T err min/max':>16} {'alpha min/max':>16} "

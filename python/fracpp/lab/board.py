@@ -413,8 +413,9 @@ class Board:
         an emulator ``speed`` times faster, three periods are ``3 period / speed`` wall seconds
         (15 ms for 0.5 s at x100), less than an fsync or a scheduling delay on a loaded host
         takes: every such hiccup let the lease lapse and cut the outputs for a moment, and an
-        identification step lost part of its input (K 8 % low). The margin keeps the lease
-        above such hiccups; a host that dies still stops the Peltiers within the lease.
+        identification step lost part of its input (a 3 s stall every 25 s, a p90 fsync at
+        x100, gave K 6 % low). The margin keeps the lease above such hiccups; a host that dies
+        still stops the Peltiers within the lease.
         """
         ms = int(math.ceil(1000.0 * max(3.0 * float(period), self.host_margin * self.speed)))
         return int(min(max(ms, self.lease_min_ms), self.lease_max_ms))

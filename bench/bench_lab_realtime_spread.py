@@ -65,9 +65,20 @@ def run(seed, speed, lockstep, period=0.5, settle=1200.0):
     with tempfile.TemporaryDirectory() as d:
         with lab.connect("emulator", speed=speed, in_process=True, seed=seed, timeout=0.2,
                          retries=5, lockstep=lockstep) as board:
-            ambient_check(board, duration=30.0, period=period)
-            ident = identify_mimo(board, experiment=element, inputs=[0, 1], outputs=[0, 3],
-                                  dt=period, settle=settle, out=d)
+            try:
+                ambient_check(board, duration=30.0, period=period)
+                ident = identify_mimo(board, experiment=element, inputs=[0, 1], outputs=[0, 3],
+                                      dt=period, settle=settle, out=d)
+            except lab.PeltierError as err:
+                # what each side saw of the link when it broke
+                st = board.stats()
+                emu = board.emulator.emulator.status()
+                err.link = (f"host sent {st['frames_sent']} frames, received {st['frames_received']},"
+                            f" {st['retries']} retries, {st['timeouts']} timeouts, p99 latency "
+                            f"{st.get('latency_p99_ms', float('nan')):.1f} ms; emulator received "
+                            f"{emu['frames_received']} frames at device time "
+                            f"{emu['device_time_ms'] / 1000:.1f} s")
+                raise
             truth = board.true_model()
     rows = []
     for r in ident.elements:
@@ -114,7 +125,7 @@ def main():
         except lab.PeltierError as err:
             # a link that broke (the emulator's thread starved past every retry): a failed run
             print(f"{seed:>4} run ended by {type(err).__name__}: {err} (load average "
-                  f"{os.getloadavg()[0]:.1f})", flush=True)
+                  f"{os.getloadavg()[0]:.1f}; {getattr(err, 'link', '')})", flush=True)
             failures.append(seed)
             continue
         for row in rows:

@@ -128,6 +128,12 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     off_note = (f"; the device applied another input than u0 at {off} of the step's {n1} "
                 "samples (a lease that ran out or an interlock): fitted with the applied input"
                 if off else "")
+    if t_start is not None and None not in times:
+        gap = float(np.max(np.diff(np.r_[float(t_start), np.asarray(times, dtype=float)])))
+        if gap > 2.0 * source.dt:
+            # a late host: the data is interpolated across the gap (the device clock is right)
+            off_note += (f"; the host was late, samples up to {gap:.3g} s apart (device clock) "
+                         f"instead of {source.dt:g} s")
     if step.success:
         K = float(step.params["K"])
         k_note = (f"K {K:.4g} from the FOPDT fit of the step to u0 = {u0:g} (its T "

@@ -2,7 +2,7 @@
 identification (``make demo``'s lab part), against the emulator's true heating-branch elements.
 
 Run: ``.venv/bin/python bench/bench_lab_realtime_spread.py [--seeds 1-10] [--speed 100]
-[--lockstep]`` (about 1.5 min wall a seed at x100 on an idle machine).
+[--lockstep]`` (about 2 min wall a seed at x100 at a load average of 10-15).
 
 Each seed: a fresh in-process emulator (seed = the seed) at the demo's time factor
 (``fracpp.demo.DEMO_SPEED``), not in lockstep (the device clock runs on its own while the host
@@ -13,7 +13,7 @@ same in lockstep for comparison (reproducible, no host timing in it).
 
 Printed per run and element: the errors of K, T (the model's, from the relay points) and alpha
 against the true element (``true_elements``), the identified L (the true element has none: the
-sensor's filter and read latency give about 1.2 s), the step fit's T error, and the host timing
+sensor's filter and read latency show in it), the step fit's T error, and the host timing
 seen in the samples: samples whose lease had expired (the outputs were off), late samples
 (channel overruns), the longest gap between samples (device s). Then per element the spread over
 the seeds (min / max of each error) and the runs outside the target: |K| within 3 %, |T| within

@@ -148,7 +148,8 @@ def main():
 
         def rng(key, fmt):
             v = np.array([r[key] for r in rows], dtype=float)
-            return f"{fmt.format(np.nanmin(v))}/{fmt.format(np.nanmax(v))}"
+            v = v[np.isfinite(v)]
+            return f"{fmt.format(v.min())}/{fmt.format(v.max())}" if v.size else "failed"
 
         out = [f"{seed} ({','.join(outside(r))})" for seed, r in items if outside(r)]
         n_out += len(out)

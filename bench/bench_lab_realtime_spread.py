@@ -15,9 +15,10 @@ Printed per run and element: the errors of K, T (the model's, from the relay poi
 against the true element (``true_elements``), the identified L (the true element has none: the
 sensor's filter and read latency show in it), the step fit's T error, and the host timing
 seen in the samples: samples whose lease had expired (the outputs were off), late samples
-(channel overruns), the longest gap between samples (device s). Then per element the spread over
-the seeds (min / max of each error) and the runs outside the target: |K| within 3 %, |T| within
-10 %, |alpha| within 0.05.
+(channel overruns), the longest gap between samples (device s), and the expired samples and
+longest gap in the step to the operating point alone (the step K is fitted to). Then per
+element the spread over the seeds (min / max of each error) and the runs outside the target:
+|K| within 3 %, |T| within 10 %, |alpha| within 0.05.
 """
 from __future__ import annotations
 
@@ -46,18 +47,23 @@ def seeds_arg(text):
     return [int(x) for x in text.split(",")]
 
 
-def timing(source):
-    """(expired-lease samples, late samples, longest gap in device s) of a board channel."""
+def timing(source, step):
+    """(expired-lease samples, late samples, longest gap in device s; the same in the step to the
+    operating point, its samples ``step``) of a board channel."""
     s = source.samples
-    if not s:
-        return 0, 0, float("nan")
+    if len(s) < 2:
+        return 0, 0, float("nan"), 0, float("nan")
     t = np.array([int(x.device_time_ms) for x in s]) / 1000.0
-    expired = sum(1 for x in s if x.lease_expired)
-    return expired, int(source.overruns), float(np.max(np.diff(t))) if t.size > 1 else 0.0
+    lo, hi = step.start, min(step.stop, len(s))
+    return (sum(1 for x in s if x.lease_expired), int(source.overruns), float(np.max(np.diff(t))),
+            sum(1 for x in s[lo:hi] if x.lease_expired), float(np.max(np.diff(t[lo - 1:hi]))))
 
 
 def run(seed, speed, lockstep, period=0.5, settle=1200.0):
     opts = dict(DEFAULT_RELAY)
+    # platform_element's samples: 2 s at rest, then the step to u0 (precondition s)
+    n0 = max(int(round(2.0 / period)), 2)
+    step = slice(n0, n0 + int(round(opts["precondition"] / period)))
 
     def element(source, i, j):
         return platform_element(source, i, j, **opts)
@@ -93,7 +99,7 @@ def run(seed, speed, lockstep, period=0.5, settle=1200.0):
                 name=f"y{e.output}<-u{e.input + 1}", ok=e.success,
                 K=100 * (p.get("K", np.nan) / tK - 1), T=100 * (p.get("T", np.nan) / tT - 1),
                 alpha=p.get("alpha", np.nan) - ta, L=p.get("L", np.nan),
-                sT=100 * (sT / tT - 1), timing=timing(e.source)))
+                sT=100 * (sT / tT - 1), timing=timing(e.source, step)))
     return rows
 
 
@@ -115,7 +121,8 @@ def main():
     mode = "lockstep" if args.lockstep else "real time"
     print(f"identification of the 2x2 platform, {mode} at x{args.speed:g}, seeds {args.seeds}")
     print(f"{'seed':>4} {'element':<9} {'K err':>7} {'T err':>7} {'alpha':>7} {'L (s)':>6} "
-          f"{'T step':>7} | {'expired':>7} {'late':>4} {'max gap':>7}")
+          f"{'T step':>7} | {'expired':>7} {'late':>4} {'max gap':>7} | {'in the step':>11} "
+          f"{'gap':>6}")
     table, failures = {}, []
     t0 = time.monotonic()
     for seed in args.seeds:
@@ -130,12 +137,12 @@ def main():
             continue
         for row in rows:
             table.setdefault(row["name"], []).append((seed, row))
-            ex, late, gap = row["timing"]
+            ex, late, gap, step_ex, step_gap = row["timing"]
             bad = outside(row)
             flag = ("" if row["ok"] else "  FAILED") + (f"  OUTSIDE ({', '.join(bad)})" if bad else "")
             print(f"{seed:>4} {row['name']:<9} {row['K']:>+6.2f}% {row['T']:>+6.2f}% "
                   f"{row['alpha']:>+7.3f} {row['L']:>6.2f} {row['sT']:>+6.1f}% | {ex:>7d} "
-                  f"{late:>4d} {gap:>7.2f}{flag}", flush=True)
+                  f"{late:>4d} {gap:>7.2f} | {step_ex:>11d} {step_gap:>6.2f}{flag}", flush=True)
         print(f"     ({time.monotonic() - ts:.0f} s wall, load average "
               f"{os.getloadavg()[0]:.1f})", flush=True)
     print(f"\nspread over {len(args.seeds)} seeds ({mode}, x{args.speed:g}; target |K| <= "

@@ -23,9 +23,9 @@ STALL, EVERY = 3.0, 50          # device s, and every how many waits
 STEP_S, BASELINE = 300.0, 4     # the workflow's precondition step; samples at rest before it
 
 
-def _step(host_margin, seed=3):
-    """The workflow's step to the operating point on y0 <- u1 through a host late every 50th
-    wait; returns the channel's data and the true element."""
+def _step(host_margin, seed=3, stall=STALL, every=EVERY):
+    """The workflow's step to the operating point on y0 <- u1 through a host ``stall`` device s
+    late every ``every``-th wait; returns the channel's data and the true element."""
     # generous link timeouts: a loaded machine can leave the emulator thread unscheduled
     with lab.connect("emulator", speed=SPEED, in_process=True, seed=seed, lockstep=True,
                      timeout=0.5, retries=5) as board:
@@ -34,7 +34,7 @@ def _step(host_margin, seed=3):
 
         def late_sleep(seconds):
             calls[0] += 1
-            sleep(seconds + (STALL / SPEED if calls[0] % EVERY == 0 else 0.0))
+            sleep(seconds + (stall / SPEED if calls[0] % every == 0 else 0.0))
 
         board.sleep = late_sleep
         board.arm()
@@ -63,11 +63,21 @@ def with_margin():
     return _step(HOST_MARGIN_S)
 
 
-def _K_error(run, device_record=False):
+@pytest.fixture(scope="module")
+def beyond_the_lease():
+    # 20 s stalls (0.2 s of wall time at x100): longer than the longest lease (10 s)
+    return _step(HOST_MARGIN_S, stall=20.0, every=150)
+
+
+def _fit(run, device_record=False):
     record = (run["applied"], run["flags"]) if device_record else (None, None)
     fit = _fit_step(run["ch"], run["dy"], run["times"], run["t_start"], U0, *record)
     assert fit.success, fit.message
-    return fit.params["K"] / run["truth"]["K"] - 1.0
+    return fit
+
+
+def _K_error(run, device_record=False):
+    return _fit(run, device_record).params["K"] / run["truth"]["K"] - 1.0
 
 
 def test_a_lease_of_three_periods_lapses_at_every_hiccup_and_biases_K(three_periods):
@@ -91,3 +101,16 @@ def test_a_lease_with_the_host_margin_covers_the_hiccups(with_margin):
     assert run["lease"] > 1000 * STALL
     assert not np.any(run["flags"]) and np.all(run["applied"] == U0)
     assert abs(_K_error(run)) < 0.03
+
+
+def test_a_stall_beyond_the_lease_is_fitted_with_the_applied_input_and_without_the_gap(
+        beyond_the_lease):
+    run = beyond_the_lease
+    # outputs off from the lease's end to the next command: the device's record says so
+    assert 3 <= np.count_nonzero(run["flags"]) and np.array_equal(run["applied"] == 0.0,
+                                                                   run["flags"])
+    fit = _fit(run, device_record=True)
+    truth = run["truth"]
+    assert abs(fit.params["K"] / truth["K"] - 1.0) < 0.03
+    assert abs(fit.params["T"] / truth["T"] - 1.0) < 0.10
+    assert abs(fit.params["alpha"] - truth["alpha"]) < 0.05

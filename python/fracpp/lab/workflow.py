@@ -33,6 +33,11 @@ DEFAULT_RELAY = dict(u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2, preconditio
                      t_max=800.0, hysteresis_fraction=0.15, refine=False)
 
 
+#: Refits of the step with the grid points inside host-late gaps refilled from the fit
+#: (:func:`_fit_step`).
+GAP_REFITS = 3
+
+
 @dataclass
 class PlatformElement:
     """A board element: the relay results plus the operating-point step that gave K."""
@@ -80,7 +85,26 @@ def _fit_step(source, ys, times, t_start, u0, applied=None, expired=None):
             held = np.asarray(expired, dtype=bool)[k] & (mid < np.r_[0.0, t_rel][k] + lease / 1e3)
             u[held] = u0
         u = np.r_[u, u[-1]] / u0
-    return fit_fopdt(t_u, y_u / u0, u)
+    fit = fit_fopdt(t_u, y_u / u0, u)
+    # grid points inside a gap of more than two periods (a late host) carry no measurement,
+    # only the straight line between the samples around it: they are refilled with the fitted
+    # response and the fit repeated (all parameters at once, from the last fit), so that at
+    # the fixed point they add nothing to the ISE
+    edges = np.r_[0.0, t_rel]
+    wide = np.flatnonzero(np.diff(edges) > 2.0 * dt)
+    inside = np.zeros(t_u.size, dtype=bool)
+    for i in wide:
+        inside |= (t_u > edges[i] + 0.5 * dt) & (t_u < edges[i + 1] - 0.5 * dt)
+    for _ in range(GAP_REFITS if inside.any() else 0):
+        if not fit.success:
+            break
+        y_u[inside] = u0 * np.asarray(fit.fitted, dtype=float)[inside]
+        start = {k: float(fit.params[k]) for k in ("K", "T", "alpha", "L")}
+        refit = fit_fopdt(t_u, y_u / u0, u, method="joint", initial=start)
+        if not refit.success:
+            break
+        fit = refit
+    return fit
 
 
 def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2,

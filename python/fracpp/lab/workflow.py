@@ -47,6 +47,11 @@ DEFAULT_RELAY = dict(u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2, preconditio
                      t_max=800.0, hysteresis_fraction=0.15, refine=False)
 
 
+#: Refits of the step with the grid points inside host-late gaps refilled from the fit
+#: (:func:`_fit_step`).
+GAP_REFITS = 3
+
+
 @dataclass
 class PlatformElement:
     """A board element: the relay results plus the operating-point step that gave K."""
@@ -63,10 +68,17 @@ class PlatformElement:
     step_fit: object = None
 
 
-def _fit_step(source, ys, times, t_start, u0):
+def _fit_step(source, ys, times, t_start, u0, applied=None, expired=None):
     """FOPDT fit (:func:`fracpp.identify.fit_fopdt`) of the step from rest to ``u0``: the output
     deviations ``ys`` at the source's sample times (device clock, resampled onto the nominal
-    grid) or, without them, at ``k dt``. Returns the FitResult, per PWM count."""
+    grid) or, without them, at ``k dt``. Returns the FitResult, per PWM count.
+
+    ``applied``, ``expired``: the input the device reported at each sample and its
+    lease_expired flag (``Sample.applied``, ``Sample.lease_expired``). Where the input was not
+    ``u0`` (a lease that ran out while the host was late, an interlock) the data is not a step,
+    and the fit takes the input the device applied: each sample's value back to the one before,
+    except that after an expired lease ``u0`` held until the lease (``source.lease_ms``, set
+    with the command just after the sample before) ran out."""
 
     n = len(ys)
     dt = float(source.dt)
@@ -76,7 +88,37 @@ def _fit_step(source, ys, times, t_start, u0):
         t_rel = dt * np.arange(1, n + 1)
     t_u = dt * np.arange(n + 1)
     y_u = np.interp(t_u, np.r_[0.0, t_rel], np.r_[0.0, np.asarray(ys, dtype=float)])
-    return fit_fopdt(t_u, y_u / u0)
+    u = None
+    if applied is not None and np.any(np.asarray(applied) != round(u0)):
+        # u[i] holds over [t_u[i], t_u[i + 1]): the value of the first sample after its middle
+        mid = t_u[:-1] + 0.5 * dt
+        k = np.minimum(np.searchsorted(t_rel, mid), n - 1)
+        u = np.asarray(applied, dtype=float)[k]
+        lease = getattr(source, "lease_ms", None)
+        if expired is not None and lease is not None:
+            held = np.asarray(expired, dtype=bool)[k] & (mid < np.r_[0.0, t_rel][k] + lease / 1e3)
+            u[held] = u0
+        u = np.r_[u, u[-1]] / u0
+    fit = fit_fopdt(t_u, y_u / u0, u)
+    # grid points inside a gap of more than two periods (a late host) carry no measurement,
+    # only the straight line between the samples around it: they are refilled with the fitted
+    # response and the fit repeated (all parameters at once, from the last fit), so that at
+    # the fixed point they add nothing to the ISE
+    edges = np.r_[0.0, t_rel]
+    wide = np.flatnonzero(np.diff(edges) > 2.0 * dt)
+    inside = np.zeros(t_u.size, dtype=bool)
+    for i in wide:
+        inside |= (t_u > edges[i] + 0.5 * dt) & (t_u < edges[i + 1] - 0.5 * dt)
+    for _ in range(GAP_REFITS if inside.any() else 0):
+        if not fit.success:
+            break
+        y_u[inside] = u0 * np.asarray(fit.fitted, dtype=float)[inside]
+        start = {k: float(fit.params[k]) for k in ("K", "T", "alpha", "L")}
+        refit = fit_fopdt(t_u, y_u / u0, u, method="joint", initial=start)
+        if not refit.success:
+            break
+        fit = refit
+    return fit
 
 
 def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2,
@@ -105,9 +147,11 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     t_start = getattr(source, "time", None)
     n1 = max(int(round(precondition / source.dt)), 10)
     ys, times = np.empty(n1), []
+    before = len(getattr(source, "samples", ()))
     for k in range(n1):
         ys[k] = source.step(u0)
         times.append(getattr(source, "time", None))
+    applied, expired = _applied(source, before, n1)
     K_tail = (float(np.mean(ys[-max(n1 // 10, 1):])) - y0) / u0
     # the relays follow at once (in real time a pause would let the lease lapse and the plate
     # drift); the hysteresis needs only a rough K, the step is fitted afterwards
@@ -117,16 +161,26 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     if failure:
         return PlatformElement(output, input, False, failure, None, experiments, K_tail,
                                float("nan"), eps)
-    step = _fit_step(source, ys - y0, times, t_start, u0)
+    step = _fit_step(source, ys - y0, times, t_start, u0, applied, expired)
+    off = 0 if applied is None else int(np.count_nonzero(applied != round(u0)))
+    off_note = (f"; the device applied another input than u0 at {off} of the step's {n1} "
+                "samples (a lease that ran out or an interlock): fitted with the applied input"
+                if off else "")
+    if t_start is not None and None not in times:
+        gap = float(np.max(np.diff(np.r_[float(t_start), np.asarray(times, dtype=float)])))
+        if gap > 2.0 * source.dt:
+            # a late host: the data is interpolated across the gap (the device clock is right)
+            off_note += (f"; the host was late, samples up to {gap:.3g} s apart (device clock) "
+                         f"instead of {source.dt:g} s")
     if step.success:
         K = float(step.params["K"])
         k_note = (f"K {K:.4g} from the FOPDT fit of the step to u0 = {u0:g} (its T "
                   f"{step.params['T']:.3g}, alpha {step.params['alpha']:.3g}, L "
-                  f"{step.params['L']:.3g}; the step's last tenth gives {K_tail:.4g})")
+                  f"{step.params['L']:.3g}; the step's last tenth gives {K_tail:.4g}{off_note})")
     else:
         K = K_tail
         k_note = (f"K {K:.4g} from the last tenth of the step to u0 = {u0:g} (the step fit "
-                  f"failed: {step.message})")
+                  f"failed: {step.message}{off_note})")
     fit = fopdt_from_relays(*experiments, K=K, refine=refine)
     note = ""
     if not fit.success and not refine:
@@ -139,6 +193,18 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     msg = f"{fit.message}{note}; {k_note}; Shen's ratio {shen:.3g}; hysteresis {eps:.3g} degC"
     return PlatformElement(output, input, bool(fit.success), msg, fit.model,
                            experiments + [fit, step], K, shen, eps, step)
+
+
+def _applied(source, first, n):
+    """``(applied, lease_expired)`` of a board channel's samples ``first .. first + n - 1``
+    (``Sample.applied`` of its input, ``Sample.lease_expired``), or ``(None, None)`` for a
+    source that keeps no samples."""
+    samples = getattr(source, "samples", None)
+    if samples is None or len(samples) != first + n or not hasattr(source, "input"):
+        return None, None
+    step = samples[first:]
+    return (np.array([float(s.applied[source.input]) for s in step]),
+            np.array([bool(s.lease_expired) for s in step]))
 
 
 @dataclass

@@ -266,11 +266,11 @@ def test_study_writes_figure_and_table(tmp_path):
     for name in ("P", "D^0.8", "PD^0.8"):
         row = rows[name]
         assert row["predicted"] == "converges, monotone" and row["status"] == "ok"
-        assert row["max ratio"] <= row["||M||_2"] * (1 + 1e-9)
-        assert row["max rel. |RMS - lifted| (noise-free)"] < 1e-6
+        assert row["max ratio"] <= row["norm2(M)"] * (1 + 1e-9)
+        assert row["max rel. dev. from lifted (noise-free)"] < 1e-6
         assert row["RMS last"] < row["RMS trial 0"]
     deadbeat = rows["P deadbeat (1/h_s), no limits"]
-    assert deadbeat["sampled |1 - l0 h_s|"] < 1e-9 and deadbeat["||M||_2"] > 1
+    assert deadbeat["sampled abs(1 - l0 h_s)"] < 1e-9 and deadbeat["norm2(M)"] > 1
     assert deadbeat["predicted"] == "converges, not monotone" and deadbeat["status"].startswith("stopped")
     wrong = rows["P wrong sign (-1/K), no limits"]
     assert wrong["predicted"] == "diverges" and wrong["status"].startswith("stopped")

@@ -396,9 +396,9 @@ def run_ilc_study(out="out/ilc", trials=40, dt=0.2, delay_samples=2, noise_std=0
             "Gamma_p": opts.get("p_gain", 0.0),
             "Gamma_d": opts.get("d_gain", 0.0),
             "noise (degC)": noise,
-            "text |1 - Gamma_d CB|": text_factor,
-            "sampled |1 - l0 h_s|": conv.scalar_factor,
-            "||M||_2": conv.contraction,
+            "text abs(1 - Gamma_d CB)": text_factor,
+            "sampled abs(1 - l0 h_s)": conv.scalar_factor,
+            "norm2(M)": conv.contraction,
             "predicted": ("diverges" if not conv.converges else
                           "converges, monotone" if conv.monotone else "converges, not monotone"),
             "median ratio (trials 1-10)": float(np.nanmedian(ratios[:10])) if ratios.size else float("nan"),
@@ -407,7 +407,7 @@ def run_ilc_study(out="out/ilc", trials=40, dt=0.2, delay_samples=2, noise_std=0
             "RMS last": float(res.error_rms[-1]),
             "max |e| last": float(res.error_max[-1]),
             "trials run": int(res.trials),
-            "max rel. |RMS - lifted| (noise-free)": (float(np.max(np.abs(res.error_rms - pred) / pred))
+            "max rel. dev. from lifted (noise-free)": (float(np.max(np.abs(res.error_rms - pred) / pred))
                                                      if noise == 0.0 and not sat else float("nan")),
             "status": "ok" if res.success else "stopped: diverging",
         })

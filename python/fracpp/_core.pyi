@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AntiWindup', 'BlockRealization', 'COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'CostResponse', 'DecentralizedDesign', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DenseQpResult', 'DenseQpStatus', 'DiscreteTf', 'ElementFilter', 'FeedbackLoop', 'FirFilter', 'FirstSheetRoots', 'FoPid', 'FoPidBlock', 'FoPidBlockOptions', 'FoPidBlockStatus', 'FoPidForm', 'FoRoots', 'FodeResult', 'Fopdt', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'FrequencySpecs', 'IntegerFopdt', 'InvariantPhaseMarginDesign', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'LoopCost', 'LoopResponse', 'LoopSignal', 'LoopSimulation', 'LoopStability', 'LoopTransfer', 'MimoFeedbackLoop', 'MimoLoopResponse', 'Mpc', 'MpcModel', 'MpcSolveStatus', 'MpcStatus', 'MultitermResult', 'NonlinearGains', 'OptimalTuning', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeakGain', 'PeltierClient', 'PeltierCrcError', 'PeltierDiagnostics', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizationReport', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'RuleTuning', 'SosFilter', 'SpecCheck', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'StepMetrics', 'TfMatrix', 'TimeResponse', 'TuningResult', 'Zpk', 'aic', 'amigo', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'cost_time_grid', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'dense_qp_solve', 'encode_frame', 'evaluate_loop_cost', 'evaluate_specs', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fmigo', 'fopdt', 'fopdt_from_fotf', 'fopdt_from_points', 'fopdt_response', 'fopid', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'impulse_response', 'integer_fopdt', 'invariant_phase_margin_design', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'mpc_model_from_fode', 'mpc_model_from_fotf', 'mpc_model_from_state_space', 'mpc_model_from_tf_matrix', 'mpc_model_switched', 'nlopt_version', 'optimize_fopid', 'order_indices', 'oustaloup', 'parameter_names', 'pd_power', 'physical_violation', 'pi_power', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'sheet_preimages', 'simc', 'simplified_decoupler', 'simulate_loop', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_metrics', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tune_decentralized', 'tune_fopi', 'tune_fopi_from_relay', 'tune_fopid', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
+__all__: list[str] = ['AntiWindup', 'BlockRealization', 'COMPANION_MAX_DEGREE', 'ChuckHeater', 'CommensurateOrder', 'CommensurateRealization', 'CostResponse', 'DecentralizedDesign', 'Decoupler', 'DecouplerFilter', 'DecouplerFilterStatus', 'DecouplerMethod', 'DecouplerStructure', 'DenseQpResult', 'DenseQpStatus', 'DiscreteTf', 'ElementFilter', 'FeedbackLoop', 'FirFilter', 'FirstSheetRoots', 'FoPid', 'FoPidBlock', 'FoPidBlockOptions', 'FoPidBlockStatus', 'FoPidForm', 'FoRoots', 'FodeResult', 'Fopdt', 'FopdtEstimate', 'Fotf', 'FotfSum', 'FractionalApprox', 'FrequencySpecs', 'Ilc', 'IlcConvergence', 'IlcOptions', 'IlcRun', 'IlcStatus', 'IntegerFopdt', 'InvariantPhaseMarginDesign', 'InverseLaplaceMethod', 'InverseLaplaceResult', 'LimitCycle', 'LinearFodeResult', 'LoopCost', 'LoopResponse', 'LoopSignal', 'LoopSimulation', 'LoopStability', 'LoopTransfer', 'MimoFeedbackLoop', 'MimoLoopResponse', 'Mpc', 'MpcModel', 'MpcSolveStatus', 'MpcStatus', 'MultitermResult', 'NonlinearGains', 'OptimalTuning', 'PELTIER_MAX_FRAME', 'PELTIER_MAX_PAYLOAD', 'PELTIER_PROTOCOL_VERSION', 'PeakGain', 'PeltierClient', 'PeltierCrcError', 'PeltierDiagnostics', 'PeltierEmulator', 'PeltierError', 'PeltierFaultError', 'PeltierFrameDecoder', 'PeltierSample', 'PeltierStatusError', 'PeltierTimeoutError', 'PeltierVersionError', 'RealizationReport', 'RealizedElement', 'RelayBlock', 'RelayParameters', 'ResponseKind', 'RgaPairing', 'RootLocus', 'RootMethod', 'RuleTuning', 'SosFilter', 'SpecCheck', 'StabilityMargins', 'StabilityMethod', 'StabilityResult', 'StepMetrics', 'TfMatrix', 'TimeResponse', 'TuningResult', 'Zpk', 'aic', 'amigo', 'analyze_limit_cycle', 'analyze_limit_cycle_at', 'approximation_error_continuous', 'approximation_error_discrete', 'batch_markov_parameters', 'carlson', 'causal_convolution', 'cfe', 'cobs_decode', 'cobs_encode', 'commensurate_realization', 'cost_time_grid', 'crc16_ccitt_false', 'criterion_value', 'decoupler', 'default_times', 'dense_qp_solve', 'encode_frame', 'evaluate_loop_cost', 'evaluate_specs', 'first_sheet_poles', 'first_sheet_roots', 'fit_hammerstein', 'fit_model', 'fmigo', 'fopdt', 'fopdt_from_fotf', 'fopdt_from_points', 'fopdt_response', 'fopid', 'forced_response', 'fotf_commensurate_order', 'fotf_delayed_sum', 'fotf_feedback', 'fotf_frequency_response', 'fotf_pole_roots', 'fotf_root_locus', 'fotf_stability', 'fotf_stability_margins', 'fotf_sum_frequency_response', 'fotf_zero_roots', 'frac_derivative', 'frac_integral', 'fractional_kernel_soe', 'gain_input', 'gl_fir', 'grunwald_letnikov_weights', 'hammerstein_simulate', 'ilc_convergence', 'ilc_iteration_matrix', 'impulse_response', 'integer_fopdt', 'invariant_phase_margin_design', 'invert_laplace_fo', 'irid', 'lagrange_fractional_delay', 'levy_pso', 'lubich_weights', 'mantegna_sigma', 'matsuda', 'mittag_leffler_complex', 'mittag_leffler_derivative_complex', 'mittag_leffler_derivative_real', 'mittag_leffler_matrix_complex', 'mittag_leffler_matrix_real', 'mittag_leffler_real', 'model_response', 'model_step_response', 'mpc_model_from_fode', 'mpc_model_from_fotf', 'mpc_model_from_state_space', 'mpc_model_from_tf_matrix', 'mpc_model_switched', 'nlopt_version', 'optimize_fopid', 'order_indices', 'oustaloup', 'parameter_names', 'pd_power', 'physical_violation', 'pi_power', 'prbs', 'product_integration_weights', 'realize_element', 'refine_fopdt', 'refined_oustaloup', 'relay_describing_function', 'relay_describing_function_phase', 'relay_experiment_fotf', 'relay_experiment_source', 'rga_frequency', 'rga_gains', 'rga_pairing', 'rga_pairing_system', 'rga_static', 'run_ilc', 'sheet_preimages', 'simc', 'simplified_decoupler', 'simulate_loop', 'simulate_rational', 'simulate_rational_callable', 'sos_frequency_response', 'ss_controllability_gramian', 'ss_controllability_matrix', 'ss_observability_gramian', 'ss_observability_matrix', 'ss_step_response', 'stair_input', 'stair_levels', 'step_metrics', 'step_response', 'sundials_version', 'talbot_contour', 'tf_to_sos', 'tune_decentralized', 'tune_fopi', 'tune_fopi_from_relay', 'tune_fopid', 'tustin_sos', 'validate_times', 'version', 'zpk_to_sos']
 class PeltierError(RuntimeError):
     """
     Base of the Peltier host errors (link, protocol, device).
@@ -2924,6 +2924,162 @@ class Mpc:
     @property
     def status(self) -> MpcStatus:
         ...
+class IlcOptions:
+    """
+    Options of an Ilc (private; use fracpp.control.Ilc).
+    """
+    def __init__(self, p_gain: typing.SupportsFloat | typing.SupportsIndex = 0.0, d_gain: typing.SupportsFloat | typing.SupportsIndex = 0.0, alpha: typing.SupportsFloat | typing.SupportsIndex = 1.0, shift: typing.SupportsInt | typing.SupportsIndex = 0, forgetting: typing.SupportsFloat | typing.SupportsIndex = 0.0, q_filter: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., u_min: typing.SupportsFloat | typing.SupportsIndex = ..., u_max: typing.SupportsFloat | typing.SupportsIndex = ..., divergence_ratio: typing.SupportsFloat | typing.SupportsIndex = 1000.0) -> None:
+        ...
+    @property
+    def alpha(self) -> float:
+        ...
+    @property
+    def d_gain(self) -> float:
+        ...
+    @property
+    def divergence_ratio(self) -> float:
+        ...
+    @property
+    def forgetting(self) -> float:
+        ...
+    @property
+    def p_gain(self) -> float:
+        ...
+    @property
+    def q_filter(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def shift(self) -> int:
+        ...
+    @property
+    def u_max(self) -> float:
+        ...
+    @property
+    def u_min(self) -> float:
+        ...
+class IlcStatus:
+    """
+    Run-time state of an Ilc after its last update.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def diverged(self) -> bool:
+        ...
+    @property
+    def error_max(self) -> float:
+        ...
+    @property
+    def error_rms(self) -> float:
+        ...
+    @property
+    def first_error_rms(self) -> float:
+        ...
+    @property
+    def saturated(self) -> bool:
+        ...
+    @property
+    def trials(self) -> int:
+        ...
+class Ilc:
+    """
+    Real-time ILC block (private; use fracpp.control.Ilc).
+    """
+    def __init__(self, n_samples: typing.SupportsInt | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, options: IlcOptions) -> None:
+        ...
+    @typing.overload
+    def reset(self) -> None:
+        ...
+    @typing.overload
+    def reset(self, u0: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> None:
+        ...
+    def update(self, error: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def dt(self) -> float:
+        ...
+    @property
+    def input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def learning_weights(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def n_samples(self) -> int:
+        ...
+    @property
+    def options(self) -> IlcOptions:
+        ...
+    @property
+    def status(self) -> IlcStatus:
+        ...
+class IlcConvergence:
+    """
+    Contraction of an ILC predicted from a plant model.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def contraction(self) -> float:
+        ...
+    @property
+    def converges(self) -> bool:
+        ...
+    @property
+    def first_markov(self) -> float:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def monotone(self) -> bool:
+        ...
+    @property
+    def scalar_factor(self) -> float:
+        ...
+    @property
+    def triangular(self) -> bool:
+        ...
+class IlcRun:
+    """
+    Per-trial record of an ILC run (private; use fracpp.control.run_ilc).
+    """
+    @property
+    def error_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def error_rms(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def errors(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def inputs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def outputs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def reference(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def status(self) -> IlcStatus:
+        ...
+    @property
+    def success(self) -> bool:
+        ...
+    @property
+    def time(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def trials(self) -> int:
+        ...
 def _fode_grid(t0: typing.SupportsFloat | typing.SupportsIndex, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     ...
 def _linear_fode_exact(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], D: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], alpha: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> LinearFodeResult:
@@ -2945,6 +3101,8 @@ def analyze_limit_cycle_at(t: typing.Annotated[numpy.typing.NDArray[numpy.float6
 def approximation_error_continuous(system: Zpk, alpha: typing.SupportsFloat | typing.SupportsIndex, omega: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> dict:
     ...
 def approximation_error_discrete(system: DiscreteTf, alpha: typing.SupportsFloat | typing.SupportsIndex, omega: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> dict:
+    ...
+def batch_markov_parameters(plant: Fotf, dt: typing.SupportsFloat | typing.SupportsIndex, n_samples: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     ...
 def carlson(alpha: typing.SupportsFloat | typing.SupportsIndex, iterations: typing.SupportsInt | typing.SupportsIndex, omega_c: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> Zpk:
     ...
@@ -3060,6 +3218,10 @@ def grunwald_letnikov_weights(order: typing.SupportsFloat | typing.SupportsIndex
     ...
 def hammerstein_simulate(u_nodes: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], y_nodes: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], T: typing.SupportsFloat | typing.SupportsIndex, alpha: typing.SupportsFloat | typing.SupportsIndex, L: typing.SupportsFloat | typing.SupportsIndex, u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], dt: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     ...
+def ilc_convergence(markov: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], dt: typing.SupportsFloat | typing.SupportsIndex, options: IlcOptions) -> IlcConvergence:
+    ...
+def ilc_iteration_matrix(markov: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], dt: typing.SupportsFloat | typing.SupportsIndex, options: IlcOptions) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    ...
 @typing.overload
 def impulse_response(sys: typing.Any, t: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], method: str = 'auto', nodes: typing.SupportsInt | typing.SupportsIndex = 0, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-08) -> TimeResponse:
     """
@@ -3173,6 +3335,8 @@ def rga_pairing(rga: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 
 def rga_pairing_system(sys: TfMatrix, omega: typing.SupportsFloat | typing.SupportsIndex | None = None) -> RgaPairing:
     ...
 def rga_static(sys: TfMatrix) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    ...
+def run_ilc(plant: typing.Any, reference: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], trials: typing.SupportsInt | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, options: IlcOptions, noise_std: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 0, u0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ...) -> IlcRun:
     ...
 def sheet_preimages(sigma: typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"], order: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]:
     """

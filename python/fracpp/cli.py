@@ -389,6 +389,12 @@ def _parser():
     mp.add_argument("--extended", action="store_true",
                     help="also the FO MPC on Oustaloup's realization (eq. 4.38)")
 
+    ilcp = sub.add_parser("ilc-study", formatter_class=_Formatter,
+                          help="section 4.5.3: P and D^alpha-type iterative learning control on a "
+                               "repeated thermal batch of a Peltier element (eq. 5.14)")
+    ilcp.add_argument("--out", default="out/ilc", help="folder for the figure and the table")
+    ilcp.add_argument("--trials", type=_count, default=40, help="trials per learning law")
+
     labp = sub.add_parser("lab", formatter_class=_Formatter,
                           help="the Peltier board and its emulator")
     lsub = labp.add_subparsers(dest="lab_command", required=True)
@@ -492,6 +498,15 @@ def _mpc_study(args):
     return 0 if all(run.success for run in study.runs) else 1
 
 
+def _ilc_study(args):
+    from .control import run_ilc_study
+
+    study = run_ilc_study(args.out, trials=args.trials)
+    print(study.table_markdown())
+    print(f"files under {args.out}: {len(study.files)}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code (0 ok, 1 a failed experiment or an
     operational error, printed as one line on stderr, 2 a usage error, 130 Ctrl-C)."""
@@ -516,6 +531,8 @@ def main(argv: list[str] | None = None) -> int:
                 return 0
             if args.command == "mpc-study":
                 return _mpc_study(args)
+            if args.command == "ilc-study":
+                return _ilc_study(args)
             handlers = {"diagnose": _diagnose, "ambient": _ambient, "step": _step,
                         "relay": _relay}
             return handlers[args.lab_command](args)

@@ -282,3 +282,28 @@ def test_docstring_example_runs():
     import fracpp.control.ilc as module
     failures, tried = doctest.testmod(module, globs={"fracpp": fracpp, "np": np})
     assert tried >= 5 and failures == 0
+
+
+def test_cli_ilc_study_passes_its_options(tmp_path, capsys, monkeypatch):
+    # the study itself is test_study_writes_figure_and_table; here the command's wiring
+    import fracpp.control
+    from fracpp.cli import main
+
+    calls = []
+
+    class Study:
+        files = [tmp_path / "ilc_table.md"]
+
+        def table_markdown(self):
+            return "| law |"
+
+    def fake(out, trials):
+        calls.append((out, trials))
+        return Study()
+    monkeypatch.setattr(fracpp.control, "run_ilc_study", fake)
+    assert main(["ilc-study", "--out", str(tmp_path), "--trials", "7"]) == 0
+    assert calls == [(str(tmp_path), 7)]
+    assert "| law |" in capsys.readouterr().out
+    with pytest.raises(SystemExit) as exc:
+        main(["ilc-study", "--trials", "0"])
+    assert exc.value.code == 2

@@ -435,8 +435,7 @@ def run_ilc_study(out="out/ilc", trials=40, dt=0.2, delay_samples=2, noise_std=0
     a_q.grid(True, alpha=0.3)
     res = runs["D^0.8"][0]
     a_y.plot(t, AMBIENT + r, "k--", lw=1.5, label="reference")
-    a_u.set_prop_cycle(None)
-    for j in sorted({0, 1, 2, 5, res.trials - 1}):
+    for j in sorted({j for j in (0, 1, 2, 5, res.trials - 1) if j < res.trials}):
         a_y.plot(t, AMBIENT + res.outputs[j], lw=1, label=f"trial {j}")
         a_u.plot(t, res.inputs[j], lw=1, label=f"trial {j}")
     a_y.set_xlabel("Time (s)")

@@ -107,6 +107,8 @@ void bind_control_ilc(py::module_& m) {
       .def_readonly("triangular", &IlcConvergence::triangular)
       .def_readonly("converges", &IlcConvergence::converges)
       .def_readonly("monotone", &IlcConvergence::monotone)
+      .def_readonly("text_applies", &IlcConvergence::text_applies)
+      .def_readonly("text_factor", &IlcConvergence::text_factor)
       .def_readonly("message", &IlcConvergence::message)
       .def("__repr__", [](const IlcConvergence& c) {
         return "IlcConvergence(converges=" + std::string(c.converges ? "True" : "False") +
@@ -134,6 +136,13 @@ void bind_control_ilc(py::module_& m) {
         return ilc_iteration_matrix(markov, dt, options);
       },
       py::arg("markov"), py::arg("dt"), py::arg("options"));
+  m.def(
+      "ilc_convergence",
+      [](const Fotf& plant, Eigen::Index n_samples, double dt, const IlcOptions& options) {
+        py::gil_scoped_release release;
+        return ilc_convergence(plant, n_samples, dt, options);
+      },
+      py::arg("plant"), py::arg("n_samples"), py::arg("dt"), py::arg("options"));
   m.def(
       "ilc_convergence",
       [](const Eigen::Ref<const Eigen::VectorXd>& markov, double dt, const IlcOptions& options) {

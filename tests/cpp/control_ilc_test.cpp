@@ -249,3 +249,23 @@ TEST(Ilc, BadInputNamesTheParameter) {
                 .find("trials must be >= 1"),
             std::string::npos);
 }
+
+TEST(Ilc, TextConditionIsOneMinusGammaCB) {
+  // K / (T s^0.8 + 1): D^0.8 x = (K u - x) / T, so C B = K / T (Li, Chen & Ahn 2011).
+  const double K = -0.158, T = 15.7;
+  const Fotf plant = Fotf::parse("-0.158 exp(-0.4 s)/(15.7 s^0.8 + 1)");
+  IlcOptions o;
+  o.d_gain = -50.0;
+  o.alpha = 0.8;
+  o.shift = 2;
+  const IlcConvergence c = ilc_convergence(plant, 100, 0.2, o);
+  EXPECT_TRUE(c.text_applies);
+  EXPECT_NEAR(c.text_factor, std::abs(1.0 + 50.0 * K / T), 1e-12);
+  o.alpha = 0.5;  // not the plant's order
+  EXPECT_FALSE(ilc_convergence(plant, 100, 0.2, o).text_applies);
+  o.alpha = 0.8;
+  EXPECT_FALSE(ilc_convergence(Fotf::parse("1/(s^1.6 + 2 s^0.8 + 1)"), 100, 0.2, o).text_applies);  // C B = 0
+  IlcOptions p;
+  p.p_gain = 1.0;
+  EXPECT_FALSE(ilc_convergence(plant, 100, 0.2, p).text_applies);
+}

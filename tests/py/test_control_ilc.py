@@ -307,3 +307,10 @@ def test_cli_ilc_study_passes_its_options(tmp_path, capsys, monkeypatch):
     with pytest.raises(SystemExit) as exc:
         main(["ilc-study", "--trials", "0"])
     assert exc.value.code == 2
+
+
+def test_text_condition_of_the_fractional_plant_is_one_minus_gamma_cb():
+    K, T, alpha = -0.158, 15.7, 0.8
+    c = ilc_convergence(ilc_study_plant(0.2, 2), Ilc(100, 0.2, d_gain=-40.0, alpha=alpha, shift=2))
+    assert c.text_applies and c.text_factor == pytest.approx(abs(1 + 40.0 * K / T), abs=1e-12)
+    assert not ilc_convergence(ilc_study_plant(0.2, 2), Ilc(100, 0.2, p_gain=-3.0, shift=2)).text_applies

@@ -305,7 +305,20 @@ Eigen::VectorXd batch_markov_parameters(const Fotf& plant, double dt, Eigen::Ind
 
 IlcConvergence ilc_convergence(const Fotf& plant, Eigen::Index n_samples, double dt, const IlcOptions& options) {
   validate(n_samples, dt, options);
-  return ilc_convergence(batch_markov_parameters(plant, dt, n_samples), dt, options);
+  IlcConvergence c = ilc_convergence(batch_markov_parameters(plant, dt, n_samples), dt, options);
+  if (options.d_gain != 0.0) {
+    const CommensurateRealization real = commensurate_realization(plant.without_delay());
+    const double cb = (real.C * real.B)(0, 0);
+    if (std::abs(real.alpha - options.alpha) <= 1e-12 && real.D.cwiseAbs().maxCoeff() == 0.0 && cb != 0.0) {
+      c.text_applies = true;
+      c.text_factor = std::abs(1.0 - options.d_gain * cb);
+      std::ostringstream os;
+      os.precision(6);
+      os << "; the text's |1 - Gamma_d C B| = " << c.text_factor << (c.text_factor < 1.0 ? " < 1" : " >= 1");
+      c.message += os.str();
+    }
+  }
+  return c;
 }
 
 IlcRun run_ilc(const BatchProcess& process, const Eigen::Ref<const Eigen::VectorXd>& reference, Eigen::Index trials,

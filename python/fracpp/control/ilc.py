@@ -178,8 +178,14 @@ def ilc_convergence(plant, ilc):
     IlcConvergence
         ``first_markov`` (h_shift), ``scalar_factor`` (``|(1 - beta) - l_0 h_shift|``, the spectral
         radius when the lifted map is triangular), ``contraction`` (``||M||_2``, a bound on the
-        per-trial ratio), ``triangular``, ``converges``, ``monotone``, ``message``.
+        per-trial ratio), ``triangular``, ``converges``, ``monotone``, ``message``; for a Fotf
+        plant also the text's continuous-time ``|1 - Gamma_d C B|`` (``text_factor``, where
+        ``text_applies``: a D^alpha part of the plant's commensurate order, relative degree one).
     """
+    if isinstance(plant, (str, Fotf, _core.Fotf)):
+        if not isinstance(ilc, Ilc):
+            raise ValueError(f"ilc must be a fracpp.control.Ilc, got {type(ilc).__name__}")
+        return _core.ilc_convergence(_core_plant(plant), ilc.n_samples, ilc.dt, ilc.options)
     return _core.ilc_convergence(_markov(plant, ilc), ilc.dt, ilc.options)
 
 
@@ -390,13 +396,12 @@ def run_ilc_study(out="out/ilc", trials=40, dt=0.2, delay_samples=2, noise_std=0
         ratios = res.ratios
         sat = bool(np.any(np.abs(res.inputs) >= 255.0))
         runs[name] = (res, pred)
-        text_factor = abs(1.0 - opts.get("d_gain", 0.0) * K / T) if "d_gain" in opts else float("nan")
         rows.append({
             "law": name,
             "Gamma_p": opts.get("p_gain", 0.0),
             "Gamma_d": opts.get("d_gain", 0.0),
             "noise (degC)": noise,
-            "text abs(1 - Gamma_d CB)": text_factor,
+            "text abs(1 - Gamma_d CB)": conv.text_factor if conv.text_applies else float("nan"),
             "sampled abs(1 - l0 h_s)": conv.scalar_factor,
             "norm2(M)": conv.contraction,
             "predicted": ("diverges" if not conv.converges else
@@ -457,7 +462,7 @@ def run_ilc_study(out="out/ilc", trials=40, dt=0.2, delay_samples=2, noise_std=0
             f"dt = {dt} s, N = {n} samples, {trials} trials, reference: {r[-1]:g} degC rise "
             f"(ambient {AMBIENT} degC), u in [-255, 255]. Predicted: sampled |1 - l0 h_s| (spectral "
             "radius of the lifted map without Q) and ||M||_2 (bound on the per-trial ratio); the "
-            "text's continuous condition |1 - Gamma_d C B| < 1 with C B = K/T.\n")
+            "text's continuous condition |1 - Gamma_d C B| < 1 (C B = K/T here; nan: does not apply).\n")
     md = folder / "ilc_table.md"
     md.write_text(study.table_markdown() + "\n" + note)
     csv = folder / "ilc_table.csv"

@@ -113,6 +113,12 @@ struct IlcConvergence {
   bool triangular = false;    ///< G_s lower triangular (h_j = 0 for j < shift) and no Q filter
   bool converges = false;     ///< triangular ? scalar_factor < 1 : contraction < 1 (sufficient)
   bool monotone = false;      ///< contraction < 1
+  /// The text's continuous-time condition |1 - Gamma_d C B| < 1 (Li, Chen & Ahn 2011, thm 1) for
+  /// a plant D^alpha x = A x + B u, y = C x: it applies (text_applies) to a Fotf plant whose
+  /// commensurate realization has the learning order alpha, D = 0 and C B != 0 (relative degree
+  /// one in s^alpha) and to a law with d_gain != 0; text_factor = |1 - Gamma_d C B| (0 otherwise).
+  bool text_applies = false;
+  double text_factor = 0.0;
   std::string message;
 };
 
@@ -124,7 +130,8 @@ Eigen::MatrixXd ilc_iteration_matrix(const Eigen::Ref<const Eigen::VectorXd>& ma
 /// Convergence of the ILC on a plant given by its Markov parameters (N = markov.size()).
 IlcConvergence ilc_convergence(const Eigen::Ref<const Eigen::VectorXd>& markov, double dt,
                                const IlcOptions& options);
-/// Convergence on a Fotf plant, its Markov parameters from batch_markov_parameters().
+/// Convergence on a Fotf plant, its Markov parameters from batch_markov_parameters(), and the
+/// text's continuous-time condition where it applies.
 IlcConvergence ilc_convergence(const Fotf& plant, Eigen::Index n_samples, double dt, const IlcOptions& options);
 
 /// A linear trial of a Fotf plant from rest: y = G u. The delay-free part is its commensurate

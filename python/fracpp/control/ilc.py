@@ -410,7 +410,7 @@ def run_ilc_study(out="out/ilc", trials=40, dt=0.2, delay_samples=2, noise_std=0
             "max ratio": float(np.nanmax(ratios)) if ratios.size else float("nan"),
             "RMS trial 0": float(res.error_rms[0]),
             "RMS last": float(res.error_rms[-1]),
-            "max |e| last": float(res.error_max[-1]),
+            "max abs(e) last": float(res.error_max[-1]),
             "trials run": int(res.trials),
             "max rel. dev. from lifted (noise-free)": (float(np.max(np.abs(res.error_rms - pred) / pred))
                                                      if noise == 0.0 and not sat else float("nan")),

@@ -398,6 +398,11 @@ def _parser():
                          help="section 5.5: FO feedback linearization of the chuck heater against "
                               "Jacobian and gain compensations, and the closed loops")
     lin.add_argument("--out", default="out/linearization", help="folder for the table and figures")
+    ilcp = sub.add_parser("ilc-study", formatter_class=_Formatter,
+                          help="section 4.5.3: P and D^alpha-type iterative learning control on a "
+                               "repeated thermal batch of a Peltier element (eq. 5.14)")
+    ilcp.add_argument("--out", default="out/ilc", help="folder for the figure and the table")
+    ilcp.add_argument("--trials", type=_count, default=40, help="trials per learning law")
 
     labp = sub.add_parser("lab", formatter_class=_Formatter,
                           help="the Peltier board and its emulator")
@@ -603,13 +608,23 @@ def _mpc_study(args):
     return 0 if all(run.success for run in study.runs) else 1
 
 
+def _study_summary(study, out):
+    """Prints a study's table and how many files it wrote; 0 as the exit code."""
+    print(study.table_markdown())
+    print(f"files under {out}: {len(study.files)}")
+    return 0
+
+
 def _linearization_study(args):
     from .control import run_linearization_study
 
-    study = run_linearization_study(args.out)
-    print(study.table_markdown())
-    print(f"files under {args.out}: {len(study.files)}")
-    return 0
+    return _study_summary(run_linearization_study(args.out), args.out)
+
+
+def _ilc_study(args):
+    from .control import run_ilc_study
+
+    return _study_summary(run_ilc_study(args.out, trials=args.trials), args.out)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -638,6 +653,8 @@ def main(argv: list[str] | None = None) -> int:
                 return _mpc_study(args)
             if args.command == "linearization-study":
                 return _linearization_study(args)
+            if args.command == "ilc-study":
+                return _ilc_study(args)
             handlers = {"diagnose": _diagnose, "ambient": _ambient, "step": _step,
                         "relay": _relay, "workflow": _lab_workflow, "control": _lab_control}
             return handlers[args.lab_command](args)

@@ -13,6 +13,8 @@
                                                   Peltier models; table and figures under --out
     fracpp linearization-study [--out DIR]        section 5.5: feedback linearization of the
                                                   chuck heater; table and figures under --out
+    fracpp ilc-study [--out DIR] [--trials N]     section 4.5.3: P and D^alpha ILC on a repeated
+                                                  Peltier batch; table and figure under --out
 
 ``--port emulator`` runs any lab command against a freshly started emulator (``--lockstep``: in
 this process, its clock in lockstep with the host). Times are device seconds, outputs PWM

@@ -99,14 +99,14 @@ void bind_control_loop(py::module_& m) {
           },
           py::arg("which"), py::arg("omega"))
       .def("peak_sensitivity", &FeedbackLoop::peak_sensitivity, py::arg("omega_min") = 1e-4,
-           py::arg("omega_max") = 1e4, py::arg("points_per_decade") = 100)
+           py::arg("omega_max") = 1e4, py::arg("points_per_decade") = 100, py::call_guard<py::gil_scoped_release>())
       .def("peak_complementary", &FeedbackLoop::peak_complementary, py::arg("omega_min") = 1e-4,
-           py::arg("omega_max") = 1e4, py::arg("points_per_decade") = 100)
+           py::arg("omega_max") = 1e4, py::arg("points_per_decade") = 100, py::call_guard<py::gil_scoped_release>())
       .def("margins", &FeedbackLoop::margins, py::arg("omega_min") = 1e-4, py::arg("omega_max") = 1e4,
-           py::arg("points_per_decade") = 200)
-      .def("stability", &FeedbackLoop::stability)
+           py::arg("points_per_decade") = 200, py::call_guard<py::gil_scoped_release>())
+      .def("stability", &FeedbackLoop::stability, py::call_guard<py::gil_scoped_release>())
       .def("step_response", &FeedbackLoop::step_response, py::arg("t"), py::arg("signal") = LoopSignal::reference,
-           py::arg("nodes") = 0, py::arg("tol") = 1e-6);
+           py::arg("nodes") = 0, py::arg("tol") = 1e-6, py::call_guard<py::gil_scoped_release>());
   py::class_<MimoLoopResponse>(m, "MimoLoopResponse", "Step-response matrix of a decentralized loop.")
       .def_readonly("signal", &MimoLoopResponse::signal)
       .def_readonly("time", &MimoLoopResponse::time)
@@ -143,9 +143,9 @@ void bind_control_loop(py::module_& m) {
             return out;
           },
           py::arg("which"), py::arg("s"), "The matrix at every point of s, shape (len(s), n, n).")
-      .def("stability", &MimoFeedbackLoop::stability)
+      .def("stability", &MimoFeedbackLoop::stability, py::call_guard<py::gil_scoped_release>())
       .def("step_response", &MimoFeedbackLoop::step_response, py::arg("t"),
-           py::arg("signal") = LoopSignal::reference, py::arg("nodes") = 0, py::arg("tol") = 1e-6);
+           py::arg("signal") = LoopSignal::reference, py::arg("nodes") = 0, py::arg("tol") = 1e-6, py::call_guard<py::gil_scoped_release>());
 }
 
 }  // namespace fracpp::bindings

@@ -78,8 +78,10 @@ firmware: build/firmware/.built
 
 # pytest exits 5 when it collected no test: that is a failure here, like any non-zero code.
 # tests/py/test_consumer.py checks the output of the C++ consumer built by test-cpp.
-test-py: setup $(CPP_BUILD)/.built
-	FRACPP_CONSUMER=$(abspath $(EXAMPLE_BUILD)/fracpp_consumer) $(VPY) -m pytest -q -p no:cacheprovider
+# tests/py/test_peltier_hil.py runs build/firmware/peltier.elf under fracpp-peltier-hil.
+test-py: setup $(CPP_BUILD)/.built build/firmware/.built
+	FRACPP_CONSUMER=$(abspath $(EXAMPLE_BUILD)/fracpp_consumer) FRACPP_FIRMWARE_ELF=$(abspath build/firmware/peltier.elf) \
+	  $(VPY) -m pytest -q -p no:cacheprovider
 
 test: firmware test-cpp test-py
 

@@ -37,6 +37,8 @@ bool uart_read(uint8_t* byte) {
   return true;
 }
 
+bool uart_rx_empty() { return rx_tail == rx_head; }
+
 void uart_write(const uint8_t* data, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     const uint8_t head = tx_head;

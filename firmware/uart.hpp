@@ -8,6 +8,8 @@ namespace fw {
 void uart_init();
 // The next received byte, if any (from the 64-byte receive ring filled by the RX interrupt).
 bool uart_read(uint8_t* byte);
+// True when the receive ring holds no byte.
+bool uart_rx_empty();
 // Queue bytes for sending; waits while the 128-byte transmit ring is full.
 void uart_write(const uint8_t* data, size_t n);
 // Bytes lost because the receive ring was full (a main loop that fell behind).

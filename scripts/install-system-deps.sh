@@ -7,7 +7,8 @@ set -euo pipefail
 
 packages=(build-essential pkg-config ccache libeigen3-dev libsundials-dev libnlopt-cxx-dev libgtest-dev
           libbenchmark-dev
-          gcc-avr avr-libc binutils-avr simavr)   # the ATmega328P firmware and its simulated self-test
+          gcc-avr avr-libc binutils-avr simavr    # the ATmega328P firmware and its simulated self-test
+          libsimavr-dev libelf-dev)               # the firmware-in-the-loop harness (fracpp-peltier-hil)
 if [ "${1:-}" = "--clang" ]; then
   packages+=(clang libclang-rt-dev libomp-dev llvm)   # libomp: SUNDIALS's CMake config asks for OpenMP
 fi

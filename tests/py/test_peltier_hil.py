@@ -177,7 +177,21 @@ def test_stream_is_paced_by_the_device_clock(target):
 
 
 def _raw_port(path):
-    return os.open(path, os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
+    """The pty opened raw, after the frames already sent (BOOT) are read away."""
+    fd = os.open(path, os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
+    while select.select([fd], [], [], 0.2)[0]:
+        if not os.read(fd, 4096):
+            break
+    return fd
+
+
+def _sample(c, faults):
+    """A sample; a FAULT frame the device sent meanwhile raises first: recorded in faults."""
+    try:
+        return c.sample()
+    except PeltierFaultError as exc:
+        faults.append(exc.fault_bits)
+        return c.sample()
 
 
 def _frames(fd, target, seconds=0.02):
@@ -302,6 +316,7 @@ def test_a_hung_main_loop_is_reset_by_the_watchdog(hil):
 
 @pytest.mark.parametrize("fault", ["bad_pec", "nack", "error_flag"])
 def test_an_mlx90614_fault_is_flagged_and_never_read_as_a_temperature(hil, fault):
+    tripped = []
     with connect(hil.path) as c:
         c.arm()
         c.set_out(-200, 0, 10000)  # heat zone 0 so that a stale reading differs from the truth
@@ -309,16 +324,20 @@ def test_an_mlx90614_fault_is_flagged_and_never_read_as_a_temperature(hil, fault
         before = c.sample()
         hil.proc.fault(f"{fault}:0")
         hil.sleep(0.02)  # one sweep (16 ms): sensor 0 read once more, and failed
-        s = c.sample()
+        s = _sample(c, tripped)
         assert s.sensor_flags[0] & READ_ERROR and not s.sensor_flags[0] & SENSOR_OK
         assert s.sensor_flags[1:] == (SENSOR_OK,) * 3
-        # the value kept is the last good reading, not the faulty word
-        assert s.object_raw[0] == before.object_raw[0] or s.object_raw[0] < 0x8000
-        hil.sleep(0.05)  # three failed reads: sensor_error latches and the outputs are cut
-        s = c.sample()
+        # the last good reading is kept: 20 ms of heating move it by a count or two, while a
+        # word with the bad-PEC corruption (low byte ^ 0x5A) would be >= 38 counts off and one
+        # with the error flag >= 0x8000
+        held = s.object_raw[0]
+        assert abs(held - before.object_raw[0]) <= 5
+        hil.sleep(0.05)  # three failed reads in a row: sensor_error latches, outputs cut
+        s = _sample(c, tripped)
+        assert tripped and tripped[0] & SENSOR_ERROR
         assert s.fault_bits & SENSOR_ERROR and not s.armed and s.applied == (0, 0)
         assert hil.outputs() == (0, 0)
-        assert s.object_raw[0] < 0x8000 and abs(s.object_c[0] - before.object_c[0]) < 1.0
+        assert s.object_raw[0] == held
         with pytest.raises(PeltierFaultError):
             c.clear_fault()  # the condition still holds
         st = hil.proc.status()
@@ -331,16 +350,19 @@ def test_an_mlx90614_fault_is_flagged_and_never_read_as_a_temperature(hil, fault
         c.arm()
         s = c.set_and_read(0, 0, 1000)
         assert s.sensor_flags == (SENSOR_OK,) * 4 and s.fault_bits == 0 and s.armed
+        # the plate kept heating while the reading was held: the new one is the plate's
+        assert s.object_raw[0] > held
 
 
 def test_a_bus_held_low_times_out_recovers_the_bus_and_reads_again(hil):
+    tripped = []
     with connect(hil.path) as c:
         before = c.sample()
         hil.proc.fault("bus_low")
         hil.sleep(0.1)
-        s = c.sample()
+        s = _sample(c, tripped)
+        assert tripped and tripped[0] & SENSOR_ERROR
         assert all(f & READ_ERROR for f in s.sensor_flags)
-        assert s.fault_bits & SENSOR_ERROR
         assert s.object_raw == before.object_raw  # nothing new accepted
         st = hil.proc.status()
         assert st["bus_low_events"] > 0
@@ -349,7 +371,7 @@ def test_a_bus_held_low_times_out_recovers_the_bus_and_reads_again(hil):
         hil.sleep(0.05)
         c.clear_fault()
         assert c.sample().sensor_flags == (SENSOR_OK,) * 4
-    assert hil.proc.status()["recovery_clocks"] % 9 == 0
+        assert hil.proc.status()["recovery_clocks"] % 9 == 0
 
 
 # --- identification through fracpp.lab.connect ---------------------------------------------------

@@ -9,10 +9,11 @@ counts in simulated cycles at 16 MHz (so the numbers do not depend on the host's
 
 * the main loop period: cycles between two executions of its ``wdr`` (the loop idles between
   passes until the next interrupt: the 1 kHz tick, a received byte, a transmit slot);
-* the UART RX interrupt latency: from the USART's RXC0 flag to the first instruction of the
-  RX vector (``USART_RX_vect``);
-* the reply time: from the request's last byte in (its 0x00 delimiter's RXC0) to the reply's
-  first byte written to UDR0, for every command sent, and for SET_AND_READ alone;
+* the UART RX interrupt latency: from the USART's RXC0 flag to the RX vector
+  (``USART_RX_vect``; simavr enters it without the chip's fixed 4-cycle response);
+* the reply time: from the firmware's read of the request's last byte (its 0x00 delimiter, out
+  of UDR0) to the reply's first byte written to UDR0, for every command sent, and for
+  SET_AND_READ alone (the wire adds one byte time, 640 cycles, on each side);
 
 together with the flash and static RAM of the ELF (``avr-size``). The host sends ``--requests``
 SET_AND_READ (armed, alternating outputs) and as many SAMPLE, one at a time, through
@@ -70,7 +71,7 @@ def main(argv=None):
     print(f"firmware {os.path.relpath(elf)}: flash {flash} B of 32256 B, static RAM {ram} B of 2048 B")
     print(f"{sim_ms / 1e3:.2f} s of simulated time in {wall:.1f} s wall (16 MHz, lockstep, --timing)")
     print(_row("main loop period (wdr to wdr)", t, "loop_cycles"))
-    print(_row("UART RX interrupt latency", t, "rx_latency_cycles"))
+    print(_row("UART RX: RXC0 to the RX vector", t, "rx_latency_cycles"))
     print(_row("reply time, every command", t, "reply_cycles"))
     print(_row("reply time, SET_AND_READ", t, "set_and_read_reply_cycles"))
 

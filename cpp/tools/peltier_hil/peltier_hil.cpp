@@ -85,7 +85,7 @@ constexpr uint8_t kRamAmbient = 0x06, kRamObject = 0x07;  // MLX90614 datasheet,
 constexpr uint16_t kPortB = 0x25, kDdrB = 0x24, kPortD = 0x2B, kDdrD = 0x2A;
 constexpr uint16_t kTccr1a = 0x80, kTccr1b = 0x81, kOcr1al = 0x88;
 constexpr uint16_t kTccr2a = 0xB0, kTccr2b = 0xB1, kOcr2b = 0xB4;
-constexpr uint16_t kTwbr = 0xB8, kTwsr = 0xB9, kTwdr = 0xBB, kTwcr = 0xBC, kUcsr0a = 0xC0;
+constexpr uint16_t kTwbr = 0xB8, kTwsr = 0xB9, kTwdr = 0xBB, kTwcr = 0xBC, kUcsr0a = 0xC0, kUdr0 = 0xC6;
 constexpr uint8_t kTwint = 0x80, kTwsta = 0x20, kTwsto = 0x10, kTwen = 0x04, kRxc0 = 0x80;
 constexpr int kUsartRxVector = 18;
 constexpr uint16_t kOpWdr = 0x95A8, kOpRjmpSelf = 0xCFFF;
@@ -207,6 +207,11 @@ class Harness {
     if (opt_.timing) {
       core_run_ = avr_->run;
       avr_->run = &Harness::timed_run;
+      auto& udr = avr_->io[AVR_DATA_TO_IO(kUdr0)];
+      udr_read_ = udr.r.c;
+      udr_param_ = udr.r.param;
+      udr.r.c = &Harness::udr_read;
+      udr.r.param = this;
     }
     sensors_.update(plant_.spots_c(), opt_.ambient_c);
     arm_timers();
@@ -328,7 +333,6 @@ class Harness {
     next_tick_ = avr_->cycle + kCyclesPerMs;
     avr_cycle_timer_register(avr_, kCyclesPerMs, &Harness::ms_tick, this);
     feeding_ = false;
-    rx_fed_.clear();
     if (!host_.empty()) start_feed();
   }
 
@@ -386,7 +390,6 @@ class Harness {
     }
     const uint8_t b = h->host_.front();
     h->host_.pop_front();
-    if (h->opt_.timing) h->rx_fed_.push_back(b);
     avr_raise_irq(h->uart_in_, b);
     h->last_io_cycle_ = avr->cycle;
     if (h->host_.empty()) {
@@ -618,8 +621,8 @@ class Harness {
     h->scl_level_ = static_cast<int>(value);
   }
 
-  // --timing: one instruction at a time through the core, watching the watchdog reset of the
-  // main loop, the RXC0 flag and the RX vector, and the UART bytes a frame ends with.
+  // --timing: one instruction at a time through the core, watching the main loop's wdr, the
+  // RXC0 flag rising (a byte complete in UDR0) and the RX vector.
   static void timed_run(avr_t* avr) {
     Harness* h = g_harness;
     const bool rxc_before = avr->data[kUcsr0a] & kRxc0;
@@ -627,30 +630,34 @@ class Harness {
     const uint16_t op = static_cast<uint16_t>(avr->flash[pc_before] | (avr->flash[pc_before + 1] << 8));
     h->core_run_(avr);
     if (op == kOpWdr) {
-      // The first interval after a boot is wdt_enable's own wdr to the loop's first pass.
-      if (h->wdr_count_ >= 2 && h->last_wdr_resets_ == h->resets_) h->loop_.add(avr->cycle - h->last_wdr_);
-      h->wdr_count_ = h->last_wdr_resets_ == h->resets_ ? h->wdr_count_ + 1 : 1;
+      // Intervals between passes of the same wdr (wdt_enable has one of its own).
+      if (pc_before == h->last_wdr_pc_ && h->last_wdr_resets_ == h->resets_) h->loop_.add(avr->cycle - h->last_wdr_);
       h->last_wdr_ = avr->cycle;
+      h->last_wdr_pc_ = pc_before;
       h->last_wdr_resets_ = h->resets_;
     }
     const bool rxc_after = avr->data[kUcsr0a] & kRxc0;
     if (!rxc_before && rxc_after) {
       h->rxc_cycle_ = avr->cycle;
       h->rxc_pending_ = true;
-      if (!h->rx_fed_.empty()) {
-        const uint8_t b = h->rx_fed_.front();
-        h->rx_fed_.pop_front();
-        if (h->decoder_.push(b)) {
-          h->last_type_ = h->decoder_.frame().type;
-          h->last_in_cycle_ = avr->cycle;
-          h->await_reply_ = true;
-        }
-      }
     }
     if (h->rxc_pending_ && avr->pc == static_cast<uint32_t>(kUsartRxVector * avr->vector_size)) {
       h->rx_latency_.add(avr->cycle - h->rxc_cycle_);
       h->rxc_pending_ = false;
     }
+  }
+
+  // --timing: UDR0 reads wrapped around simavr's, so that the bytes the firmware takes are
+  // seen in order with their cycle.
+  static uint8_t udr_read(avr_t* avr, avr_io_addr_t addr, void* param) {
+    auto* h = static_cast<Harness*>(param);
+    const uint8_t b = h->udr_read_(avr, addr, h->udr_param_);
+    if (h->decoder_.push(b)) {
+      h->last_type_ = h->decoder_.frame().type;
+      h->last_in_cycle_ = avr->cycle;
+      h->await_reply_ = true;
+    }
+    return b;
   }
 
   void hang() {
@@ -757,6 +764,8 @@ class Harness {
   avr_t* avr_ = nullptr;
   avr_irq_t* uart_in_ = nullptr;
   void (*core_run_)(avr_t*) = nullptr;
+  avr_io_read_t udr_read_ = nullptr;
+  void* udr_param_ = nullptr;
   std::unique_ptr<pt::PseudoTerminal> pty_;
   avr_cycle_count_t next_tick_ = 0;
   avr_cycle_count_t cycle0_ = 0, target_cycle_ = 0, last_io_cycle_ = 0;
@@ -786,10 +795,10 @@ class Harness {
   // Timing.
   CycleStats loop_, rx_latency_, reply_, set_and_read_;
   avr_cycle_count_t last_wdr_ = 0, rxc_cycle_ = 0, last_in_cycle_ = 0;
-  uint64_t last_wdr_resets_ = 0, wdr_count_ = 0;
+  uint64_t last_wdr_resets_ = 0;
+  uint32_t last_wdr_pc_ = 0;
   bool rxc_pending_ = false, await_reply_ = false;
   uint8_t last_type_ = 0;
-  std::deque<uint8_t> rx_fed_;
   pt::FrameDecoder decoder_;
 };
 

@@ -184,8 +184,8 @@ class HilProcess:
     def timing(self):
         """Cycle counts (``--timing``): ``loop_cycles_*`` between the main loop's watchdog
         resets, ``rx_latency_cycles_*`` from RXC0 to the RX interrupt vector,
-        ``reply_cycles_*`` / ``set_and_read_reply_cycles_*`` from a request's last byte to the
-        reply's first (dict of n, min, mean, max)."""
+        ``reply_cycles_*`` / ``set_and_read_reply_cycles_*`` from the firmware's read of a
+        request's last byte to the reply's first byte written (dict of n, min, mean, max)."""
         return self._key_values("timing")
 
     def fault(self, spec):

@@ -161,8 +161,10 @@ struct CycleStats {
 volatile sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
+// simavr's errors on stderr. Its warnings are left out: with timers 1 and 2 detached every
+// OCR1A/OCR2B write warns "mode 0 UNSUPPORTED".
 void log_to_stderr(avr_t*, const int level, const char* format, va_list ap) {
-  if (level <= LOG_WARNING) std::vfprintf(stderr, format, ap);
+  if (level <= LOG_ERROR) std::vfprintf(stderr, format, ap);
 }
 
 class Harness {
@@ -182,7 +184,7 @@ class Harness {
     avr_ = avr_make_mcu_by_name("atmega328p");
     if (!avr_) throw std::runtime_error("simavr has no atmega328p core");
     avr_init(avr_);
-    avr_->log = LOG_WARNING;
+    avr_->log = LOG_ERROR;
     avr_load_firmware(avr_, &fw);
     avr_->frequency = kFrequency;
     uint32_t uart_flags = 0;  // no console echo of the UART, no sleeping in UCSR0A polls

@@ -17,7 +17,8 @@ counts in simulated cycles at 16 MHz (so the numbers do not depend on the host's
 
 together with the flash and static RAM of the ELF (``avr-size``). The host sends ``--requests``
 SET_AND_READ (armed, alternating outputs) and as many SAMPLE, one at a time, through
-PeltierClient, while the firmware also reads its four MLX90614 every 16 ms.
+PeltierClient, 1 to 8 ms apart (seeded), while the firmware reads its four MLX90614 every 16 ms
+(one every 4 ms, about 12000 cycles each: a request that arrives during a read waits for it).
 """
 from __future__ import annotations
 
@@ -25,6 +26,8 @@ import argparse
 import os
 import subprocess
 import time
+
+import numpy as np
 
 from fracpp._core import PeltierClient
 from fracpp.lab import hil
@@ -61,10 +64,12 @@ def main(argv=None):
         h.sleep(0.05)
         with PeltierClient(h.path, timeout=2.0, retries=5, boot_wait=1.0) as c:
             c.arm()
+            rng = np.random.default_rng(1)
             for k in range(args.requests):
                 c.set_and_read(60 if k % 2 else -60, 30, 1000)
                 c.sample()
-                h.sleep(0.003)
+                # 1..8 ms between requests: arrivals spread over the 4 ms sensor schedule
+                h.sleep(int(rng.integers(1, 9)) * 1e-3)
         t = h.timing()
         sim_ms = h.time_ms()
     wall = time.perf_counter() - t0

@@ -59,7 +59,7 @@ constexpr const char* kHelp =
     "  --no-noise     exact quantised readings and no random read errors\n"
     "  --fault F      inject from the start: bad_pec:K, nack:K, error_flag:K (sensor K in 0..3), bus_low\n"
     "  --lockstep     simulated time advances only by 'run MS' commands and while host bytes are\n"
-    "                 on the line (until the chip has been silent for 2 ms): a run is then\n"
+    "                 on the line (until the chip has been silent for 5 ms): a run is then\n"
     "                 deterministic for a seed and the same host program, whatever the load\n"
     "  --timing       measure the main loop period, the UART RX interrupt latency and the reply\n"
     "                 times in cycles (slower; reported by the 'timing' command and at exit)\n"
@@ -77,7 +77,9 @@ constexpr const char* kHelp =
 constexpr uint32_t kFrequency = 16000000;
 constexpr avr_cycle_count_t kCyclesPerMs = kFrequency / 1000;
 constexpr avr_cycle_count_t kByteCycles = 640;  // 10 bits at 250000 baud, 16 MHz
-constexpr avr_cycle_count_t kQuietCycles = 2 * kCyclesPerMs;  // lockstep: line silent this long
+// Lockstep: after host bytes the chip runs until the line has been silent this long, more than
+// the longest main loop pass measured (2.4 ms), so that a reply is always out before it stops.
+constexpr avr_cycle_count_t kQuietCycles = 5 * kCyclesPerMs;
 constexpr uint8_t kSensorBase = 0x5A;           // board.hpp: 0x5A..0x5D
 constexpr uint8_t kRamAmbient = 0x06, kRamObject = 0x07;  // MLX90614 datasheet, section 8.3.3
 

@@ -24,6 +24,7 @@ import os
 import select
 import subprocess
 import sys
+import tempfile
 import time
 import weakref
 
@@ -128,8 +129,10 @@ class HilProcess:
         self.lockstep = bool(lockstep)
         self.speed = 1.0 if lockstep or speed == 0.0 else speed
         self._carry_ms = 0.0
+        # stderr to a file: a pipe nobody reads during a long run could fill and block it
+        self._stderr = tempfile.TemporaryFile()
         self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                     stderr=subprocess.PIPE)
+                                     stderr=self._stderr)
         self._finalizer = weakref.finalize(self, HilProcess._terminate, self.proc)
         line = _read_line(self.proc.stdout, start_timeout)
         if line is None or not line.startswith("PTY "):
@@ -244,11 +247,12 @@ class HilProcess:
         """Stop the harness and return what it wrote on stderr."""
         self.stop()
         try:
-            return self.proc.stderr.read().decode("utf-8", "replace")
+            self._stderr.seek(0)
+            return self._stderr.read().decode("utf-8", "replace")
         except (OSError, ValueError):
             return ""
         finally:
-            for s in (self.proc.stdout, self.proc.stderr, self.proc.stdin):
+            for s in (self.proc.stdout, self.proc.stdin, self._stderr):
                 try:
                     s.close()
                 except OSError:

@@ -1,5 +1,5 @@
 """Ready studies on :func:`fracpp.sweep.map`: order-scanning maps, Monte Carlo identification,
-robustness over perturbed plants and tuning grids.
+robustness over perturbed plants and tuning grids (FO-PI/FO-PID, and MPC weights).
 
 Each study builds its cases, evaluates them on a Dask cluster through :func:`fracpp.sweep.map`
 (so ``client=``, ``address=``, ``chunk=``, ``progress=``, ``checkpoint=`` and ``processes=`` work
@@ -24,18 +24,22 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from .control.mpc import Mpc
+from .control.mpc_model import switched_mpc_model
 from .control.pid import FoPid
 from .control.robustness import gain_robustness
 from .control.tuning import tune_fopi, tune_fopid
 from .identify.fopdt import fopdt_from_relays
 from .identify.mimo import fopdt_parameters
 from .identify.relay import Relay, relay_experiment
+from .lab.mpc_study import AMBIENT_C, REFERENCE_C, TS, U_LIMIT, SimulatedPlatform, peltier_models, run_study_loop
 from .lti import Fotf
 from .sweep import map as sweep_map
 from .timeresp import inverse_response_metrics, plot_inverse_response_map
 
 __all__ = ["StudyResult", "InverseResponseMap", "inverse_response_map", "IdentificationMonteCarlo",
-           "identification_monte_carlo", "RobustnessStudy", "robustness", "TuningGrid", "tuning_grid"]
+           "identification_monte_carlo", "RobustnessStudy", "robustness", "TuningGrid", "tuning_grid",
+           "MpcTuningGrid", "mpc_tuning_grid"]
 
 _FOPDT = ("K", "T", "alpha", "L")
 _DISTRIBUTIONS = ("uniform", "normal")
@@ -653,32 +657,49 @@ class TuningGrid(StudyResult):
     def plot(self, column="iae", ax=None):
         """Heat map of ``column`` over (phase margin, omega_c); grid points whose tuning missed its
         specifications are crossed. Returns the figure."""
-        plt = _plt()
-        if ax is None:
-            _, ax = plt.subplots()
-        z = np.ma.masked_invalid(self.grid(column))
-        mesh = ax.pcolormesh(_edges(self.phase_margin), _edges(self.omega_c), z, shading="flat")
-        ax.figure.colorbar(mesh, ax=ax, label=column)
-        missed = ~np.array([bool(v) if v is not None and not (isinstance(v, float) and math.isnan(v)) else False
-                            for v in self.sweep.to_numpy()["success"]]).reshape(z.shape)
-        P, W = np.meshgrid(self.phase_margin, self.omega_c)
-        ax.plot(P[missed], W[missed], "kx", label="specifications missed")
-        if self.omega_c.size > 1 and np.all(self.omega_c > 0) and self.omega_c.max() / self.omega_c.min() > 10:
-            ax.set_yscale("log")
-        ax.set_xlabel("phase margin (deg)")
-        ax.set_ylabel("omega_c (rad/s)")
-        ax.set_title(f"{column} of the tuned loop")
-        if missed.any():
-            ax.legend(fontsize="small")
-        return ax.figure
+        return _heat_map(self, column, self.phase_margin, self.omega_c, "phase margin (deg)", "omega_c (rad/s)",
+                         f"{column} of the tuned loop", "specifications missed", ax,
+                         logy=_log_axis(self.omega_c))
 
 
-def _edges(x):
-    """Cell edges around the grid points x (for pcolormesh)."""
+def _log_axis(x):
+    """Whether the grid points x span more than a decade of positive values (a log axis)."""
+    return x.size > 1 and bool(np.all(x > 0)) and x.max() / x.min() > 10
+
+
+def _edges(x, log=False):
+    """Cell edges around the grid points x (for pcolormesh; geometric midpoints on a log axis)."""
+    if log:
+        return np.exp(_edges(np.log(x)))
     if x.size == 1:
         return np.array([x[0] - 0.5, x[0] + 0.5]) if x[0] == 0 else x[0] * np.array([0.9, 1.1])
     mid = 0.5 * (x[1:] + x[:-1])
     return np.concatenate([[x[0] - (mid[0] - x[0])], mid, [x[-1] + (x[-1] - mid[-1])]])
+
+
+def _heat_map(study, column, x, y, xlabel, ylabel, title, missed_label, ax, logx=False, logy=False):
+    """Heat map of ``study.grid(column)`` (shape ``(y.size, x.size)``) over (x, y), the grid points
+    whose ``success`` is not True crossed, on log axes where asked. Returns the figure."""
+    plt = _plt()
+    if ax is None:
+        _, ax = plt.subplots()
+    z = np.ma.masked_invalid(study.grid(column))
+    mesh = ax.pcolormesh(_edges(x, logx), _edges(y, logy), z, shading="flat")
+    ax.figure.colorbar(mesh, ax=ax, label=column)
+    missed = ~np.array([bool(v) if v is not None and not (isinstance(v, float) and math.isnan(v)) else False
+                        for v in study.sweep.to_numpy()["success"]]).reshape(z.shape)
+    X, Y = np.meshgrid(x, y)
+    ax.plot(X[missed], Y[missed], "kx", label=missed_label)
+    if logx:
+        ax.set_xscale("log")
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    if missed.any():
+        ax.legend(fontsize="small")
+    return ax.figure
 
 
 def tuning_grid(plant, omega_c, phase_margin, controller="fopi", flat_phase=True, timepts=None, tol=1e-3,
@@ -744,3 +765,169 @@ def tuning_grid(plant, omega_c, phase_margin, controller="fopi", flat_phase=True
     sweep_options.setdefault("processes", True)
     res = sweep_map(fn, {"omega_c": wc, "phase_margin": pm}, **sweep_options)
     return TuningGrid(res, wc, pm, p, t)
+
+
+# mpc_tuning_grid
+
+_MPC_METHODS = ("kernel", "oustaloup")
+
+
+def _mpc_run(wy, wdu, output_weights, horizons, method, reference, duration):
+    """One closed-loop run of section 5.6's FO MPC with ``W_y = wy diag(output_weights)`` and move
+    weight ``wdu`` on the simulated platform (:func:`fracpp.lab.run_study_loop`)."""
+    cooling, heating = peltier_models(delay=TS)
+    model = switched_mpc_model(cooling, heating, TS, method=method)
+    controller = Mpc(model, *horizons, wy=wy * np.asarray(output_weights), wdu=wdu, u_min=-U_LIMIT, u_max=U_LIMIT)
+    return run_study_loop(SimulatedPlatform(), controller, "FO MPC", reference=reference, duration=duration)
+
+
+def _mpc_case(wy, wdu, output_weights, horizons, method, reference, duration):
+    run = _mpc_run(wy, wdu, output_weights, horizons, method, reference, duration)
+    solves = ", ".join(f"{n} {k}" for k, n in sorted(run.status_counts.items()))
+    out = {}
+    for name in ("iae", "overshoot", "settling_time"):
+        for i in range(2):
+            out[f"{name}_y{i + 1}"] = float(getattr(run.metrics[i], name)) if run.metrics else math.nan
+    out["iae"] = out["iae_y1"] + out["iae_y2"]
+    for i in range(2):
+        out[f"peak_u{i + 1}"] = float(run.metrics[i].peak_input) if run.metrics else math.nan
+    out["solve_time_median"] = run.solve_stats()[0]
+    out["success"] = bool(run.success and set(run.status_counts) <= {"converged"})
+    out["message"] = f"{run.message}; solves: {solves or 'none'}"
+    return out
+
+
+class MpcTuningGrid(StudyResult):
+    """Closed-loop runs of section 5.6's FO MPC over a grid of output weight x move weight.
+
+    Attributes
+    ----------
+    wy, wdu : ndarray
+        The grid's axes (wy varies slowest in the table): ``W_y = wy diag(output_weights)``,
+        ``W_du = wdu I``.
+    output_weights : ndarray (2,)
+    horizons : tuple of int
+        ``(Np, Nu)``.
+    method : str
+        The prediction model's realization (:func:`fracpp.control.switched_mpc_model`).
+    reference : ndarray (2,)
+        The references (degC).
+    duration : float
+        Seconds of control per run.
+    sweep : SweepResult
+        Columns ``wy, wdu``, per output ``iae_y1, iae_y2`` (degC s), ``overshoot_y1, overshoot_y2``
+        (% of the step), ``settling_time_y1, settling_time_y2`` (2 % band, s; NaN if not settled),
+        ``iae`` (their sum), ``peak_u1, peak_u2`` (max |u|, counts), ``solve_time_median`` (s, the
+        controller's reported solve time: wall clock, so not reproducible), ``success`` (the run
+        completed and every solve converged), ``message`` (the run's, with the solves' status
+        counts), ``ok``, ``error``.
+    """
+
+    def __init__(self, sweep, wy, wdu, output_weights, horizons, method, reference, duration):
+        super().__init__(sweep)
+        self.wy = wy
+        self.wdu = wdu
+        self.output_weights = output_weights
+        self.horizons = horizons
+        self.method = method
+        self.reference = reference
+        self.duration = duration
+
+    def grid(self, name):
+        """Column ``name`` as an array of shape ``(len(wy), len(wdu))`` (NaN where the case
+        failed)."""
+        return self._column(name).reshape(self.wy.size, self.wdu.size)
+
+    def run(self, wy, wdu):
+        """The closed-loop run of one grid point again, in this process, with its arrays
+        (:class:`fracpp.lab.StudyRun`: time, reference, outputs, inputs, solve times)."""
+        return _mpc_run(float(wy), float(wdu), self.output_weights, self.horizons, self.method, self.reference,
+                        self.duration)
+
+    def plot(self, column="iae", ax=None):
+        """Heat map of ``column`` over (move weight, output weight), log axes where an axis spans
+        more than a decade; grid points whose run failed or had a solve not converged are
+        crossed. Returns the figure."""
+        return _heat_map(self, column, self.wdu, self.wy, "move weight wdu", "output weight wy",
+                         f"{column} under FO MPC (Np, Nu = {self.horizons})", "solve not converged", ax,
+                         logx=_log_axis(self.wdu), logy=_log_axis(self.wy))
+
+
+def mpc_tuning_grid(wy, wdu, output_weights=(1.0, 0.5), horizons=(40, 10), method="kernel", reference=REFERENCE_C,
+                    duration=150.0, **sweep_options):
+    """Section 5.6's FO MPC on the Peltier platform over a grid of output weight x move weight,
+    one closed-loop simulation per grid point.
+
+    The controller is :class:`fracpp.control.Mpc` on the switched model of eqs. 5.13 (cooling) and
+    5.14 (heating) with the loop's sample of delay (the "FO MPC" of
+    :func:`fracpp.lab.study_controllers`), ``|u| <= 255``, ``W_y = wy diag(output_weights)``
+    and ``W_du = wdu I``; each run is :func:`fracpp.lab.run_study_loop` on a
+    :class:`fracpp.lab.SimulatedPlatform` (the emulator's switched plant with its hot side) from
+    rest at 24 degC to ``reference``, the figures those of :func:`fracpp.lab.step_metrics`.
+
+    Parameters
+    ----------
+    wy : array_like
+        Output-weight scales (> 0).
+    wdu : array_like
+        Move weights (>= 0).
+    output_weights : array_like (2,)
+        Relative weights of y1, y2 (> 0; default the dissertation's ``diag(1, 0.5)``).
+    horizons : (int, int)
+        Prediction and control horizons ``(Np, Nu)``, ``1 <= Nu <= Np`` (default sec. 5.6's).
+    method : {"kernel", "oustaloup"}
+        The prediction model's realization (:func:`fracpp.control.switched_mpc_model`).
+    reference : array_like (2,)
+        References of y1, y2 (degC, finite, not the ambient 24 degC).
+    duration : float
+        Seconds of control per run (at least 10 samples).
+    **sweep_options
+        ``client``, ``address``, ``chunk``, ``progress``, ``checkpoint``, ``processes`` of
+        :func:`fracpp.sweep.map`; ``processes`` defaults to True, as in :func:`robustness` (the
+        loop steps the controller from Python).
+
+    Returns
+    -------
+    MpcTuningGrid
+
+    Raises
+    ------
+    ValueError
+        For empty or non-finite axes, ``wy`` <= 0, ``wdu`` < 0, output weights that are not two
+        positive numbers, horizons outside ``1 <= Nu <= Np``, an unknown method, a reference that
+        is not two temperatures away from the ambient, a duration under 10 samples.
+
+    Examples
+    --------
+    >>> g = mpc_tuning_grid(np.geomspace(0.1, 10, 5), np.geomspace(1e-4, 1e-1, 4), duration=60,
+    ...                     progress=False)
+    >>> fig = g.plot("iae")
+    """
+    axes = {}
+    for name, values, low in (("wy", wy, 0.0), ("wdu", wdu, None)):
+        a = np.atleast_1d(np.asarray(values, dtype=float))
+        if a.ndim != 1 or a.size == 0 or not np.all(np.isfinite(a)) or np.any(a < 0 if low is None else a <= 0):
+            raise ValueError(f"{name} must be a non-empty list of finite weights "
+                             f"{'>= 0' if low is None else '> 0'}, got {values!r}")
+        axes[name] = a
+    ow = np.asarray(output_weights, dtype=float)
+    if ow.shape != (2,) or not np.all(np.isfinite(ow)) or np.any(ow <= 0):
+        raise ValueError(f"output_weights must be two finite weights > 0, got {output_weights!r}")
+    h = tuple(horizons) if isinstance(horizons, (tuple, list)) else ()
+    if (len(h) != 2 or not all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in h)
+            or not 1 <= h[1] <= h[0]):
+        raise ValueError(f"horizons must be two integers (Np, Nu) with 1 <= Nu <= Np, got {horizons!r}")
+    if method not in _MPC_METHODS:
+        raise ValueError(f"method must be one of {_MPC_METHODS}, got {method!r}")
+    ref = np.asarray(reference, dtype=float)
+    if ref.shape != (2,) or not np.all(np.isfinite(ref)) or np.any(ref == AMBIENT_C):
+        raise ValueError(f"reference must be two finite temperatures (degC) other than the ambient "
+                         f"{AMBIENT_C:g}, got {reference!r}")
+    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration >= 10 * TS):
+        raise ValueError(f"duration must be at least 10 samples ({10 * TS:g} s), got {duration!r}")
+    horizons = (int(h[0]), int(h[1]))
+    fn = functools.partial(_mpc_case, output_weights=ow, horizons=horizons, method=method, reference=ref,
+                           duration=float(duration))
+    sweep_options.setdefault("processes", True)
+    res = sweep_map(fn, axes, **sweep_options)
+    return MpcTuningGrid(res, axes["wy"], axes["wdu"], ow, horizons, method, ref, float(duration))

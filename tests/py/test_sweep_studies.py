@@ -11,11 +11,14 @@ import numpy as np
 import pytest
 import scipy.optimize
 import scipy.signal
+import scipy.special
 
 import fracpp
 import fracpp.sweep as sweep
+import fracpp.sweep_studies as studies
 from fracpp.control import fopi, tune_fopi
 from fracpp.identify import Relay
+from fracpp.lab import SimulatedPlatform
 
 
 @pytest.fixture(scope="module")
@@ -242,6 +245,13 @@ def test_tuning_grid_phase_margins_against_numpy_bode_data(client):
     (lambda: sweep.tuning_grid(FO_PLANT, [0.2], [180.0]), "phase_margin"),
     (lambda: sweep.tuning_grid(FO_PLANT, [0.2], [50.0], controller="pid"), "controller"),
     (lambda: sweep.tuning_grid(FO_PLANT, [0.2], [50.0], tol=0.0), "tol"),
+    (lambda: studies.mpc_tuning_grid([0.0], [1e-3]), "wy"),
+    (lambda: studies.mpc_tuning_grid([1.0], [-1e-3]), "wdu"),
+    (lambda: studies.mpc_tuning_grid([1.0], [1e-3], output_weights=(1.0,)), "output_weights"),
+    (lambda: studies.mpc_tuning_grid([1.0], [1e-3], horizons=(5, 6)), "horizons"),
+    (lambda: studies.mpc_tuning_grid([1.0], [1e-3], method="tustin"), "method"),
+    (lambda: studies.mpc_tuning_grid([1.0], [1e-3], reference=(24.0, 29.0)), "reference"),
+    (lambda: studies.mpc_tuning_grid([1.0], [1e-3], duration=1.0), "duration"),
 ])
 def test_bad_input_raises_value_error_naming_the_parameter(call, match):
     with pytest.raises(ValueError, match=match):
@@ -253,3 +263,86 @@ def test_studies_are_reexported_lazily():
     assert sweep.robustness is studies.robustness and "tuning_grid" in dir(sweep)
     with pytest.raises(AttributeError):
         sweep.no_such_study  # noqa: B018
+
+
+def mittag_leffler_neg(alpha, beta, x):
+    """E_{alpha,beta}(-x) for 0 <= x <= 6 by its power series in float64 (terms below 1e3 for
+    alpha >= 0.8, so the sum is exact to about 1e-13)."""
+    k = np.arange(300)
+    x = np.asarray(x, dtype=float)[..., None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        terms = np.where(k == 0, 1.0 / scipy.special.gamma(beta),
+                         np.exp(k * np.log(x) - scipy.special.gammaln(alpha * k + beta)))
+    return np.sum(np.where(k % 2 == 0, terms, -terms), axis=-1)
+
+
+def switched_plant_outputs(true_model, period, inputs, ambient):
+    """Outputs at the ticks of the emulator's switched plant under inputs set at each tick (tick 0
+    at rest), by superposition over the changes of the drives max(u, 0), min(u, 0),
+    max(u, 0)^2 / 255. Each change is a ramp over the plant's step h (the stepper interpolates its
+    input linearly between its samples): the response (S(t) - S(t - h)) / h, with
+    S(t) = K t (1 - E_{alpha,2}(-t^alpha / T)) the integral of the element's step response
+    K (1 - E_alpha(-t^alpha / T)) (the Mittag-Leffler closed forms)."""
+    n, h = inputs.shape[0], true_model["dt"]
+    drives = {"cooling": np.maximum(inputs, 0.0), "heating": np.minimum(inputs, 0.0),
+              "hot_side": np.maximum(inputs, 0.0) ** 2 / 255.0}
+    tau = period * np.arange(n)
+    lag = tau[:, None] - tau[None, :]
+    y = np.full((n, 2), float(ambient))
+    for key, v in drives.items():
+        dv = np.diff(np.vstack([np.zeros(2), v]), axis=0)
+        for i in range(2):
+            for j in range(2):
+                e = true_model[key][i][j]
+
+                def ramp_integral(t):
+                    t = np.maximum(t, 0.0)
+                    x = t ** e["alpha"] / e["time_constant"]
+                    return np.where(t > 0, e["gain"] * t * (1.0 - mittag_leffler_neg(e["alpha"], 2.0, x)), 0.0)
+
+                y[:, i] += ((ramp_integral(lag) - ramp_integral(lag - h)) / h) @ dv[:, j]
+    return y
+
+
+def test_mpc_tuning_grid_serial_identity_iae_plant_and_the_move_weight_limit(client):
+    wy, wdu = [0.5, 2.0], [1e-3, 1e9]
+    grid = studies.mpc_tuning_grid(wy, wdu, horizons=(10, 3), duration=20.0, client=client, chunk=1,
+                                   progress=False)
+    df = grid.table
+    assert list(df.columns) == ["wy", "wdu", "iae_y1", "iae_y2", "overshoot_y1", "overshoot_y2", "settling_time_y1",
+                                "settling_time_y2", "iae", "peak_u1", "peak_u2", "solve_time_median", "success",
+                                "message", "ok", "error"]
+    np.testing.assert_array_equal(df[["wy", "wdu"]].to_numpy(), [[0.5, 1e-3], [0.5, 1e9], [2.0, 1e-3], [2.0, 1e9]])
+    assert df["ok"].all() and df["success"].all()
+    assert all("solves: 100 converged" in m for m in df["message"])
+    assert grid.grid("iae").shape == (2, 2)
+    ref = np.array([26.0, 29.0])
+    true_model = SimulatedPlatform().true_model
+    for _, row in df.iterrows():
+        run = grid.run(row["wy"], row["wdu"])
+        on = run.time >= 0
+        t, y, u = run.time[on], run.outputs[on], run.inputs[on]
+        # the cluster's row is the serial run of the same case, bit for bit (the solve time is wall clock)
+        m = [fracpp.lab.step_metrics(t, y[:, i], ref[i], 24.0, np.vstack([u[1:], u[-1:]])[:, i]) for i in range(2)]
+        for i in range(2):
+            assert row[f"iae_y{i + 1}"] == m[i].iae and row[f"peak_u{i + 1}"] == m[i].peak_input
+            assert row[f"overshoot_y{i + 1}"] == m[i].overshoot
+            assert row[f"settling_time_y{i + 1}"] == m[i].settling_time or (
+                math.isnan(row[f"settling_time_y{i + 1}"]) and math.isnan(m[i].settling_time))
+            # IAE: the trapezoid of |r - y| on the run's samples
+            err = np.abs(ref[i] - y[:, i])
+            assert row[f"iae_y{i + 1}"] == pytest.approx(np.sum(0.5 * (err[1:] + err[:-1]) * np.diff(t)), rel=1e-12)
+        assert row["iae"] == row["iae_y1"] + row["iae_y2"]
+        if row["wdu"] == 1e9:
+            # a prohibitive move weight: no count ever applied, the outputs at rest, IAE = |r - 24| over
+            # the 100 samples' 19.8 s
+            assert np.all(run.inputs == 0) and np.all(run.outputs == 24.0)
+            assert row["peak_u1"] == 0 and row["peak_u2"] == 0
+            assert row["iae_y1"] == pytest.approx(2.0 * 19.8, rel=1e-12)
+            assert row["iae_y2"] == pytest.approx(5.0 * 19.8, rel=1e-12)
+        else:
+            # the outputs: the switched plant's closed form under the run's inputs
+            np.testing.assert_allclose(run.outputs, switched_plant_outputs(true_model, 0.2, run.inputs, 24.0),
+                                       atol=1e-5)
+            assert row["peak_u2"] > 100 and row["iae_y2"] < 0.5 * 5.0 * 19.8
+    assert isinstance(grid.plot("iae_y2"), matplotlib.figure.Figure)

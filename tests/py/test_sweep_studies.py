@@ -345,4 +345,10 @@ def test_mpc_tuning_grid_serial_identity_iae_plant_and_the_move_weight_limit(cli
             np.testing.assert_allclose(run.outputs, switched_plant_outputs(true_model, 0.2, run.inputs, 24.0),
                                        atol=1e-5)
             assert row["peak_u2"] > 100 and row["iae_y2"] < 0.5 * 5.0 * 19.8
+    # with no input weight only wdu / wy matters (the QP's cost scaled by 4, exactly in floating
+    # point, has the same minimizer): wy 2, wdu 4e-3 is the run of wy 0.5, wdu 1e-3
+    scaled = grid.run(2.0, 4e-3)
+    same = grid.run(0.5, 1e-3)
+    np.testing.assert_allclose(scaled.outputs, same.outputs, rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(scaled.inputs, same.inputs)
     assert isinstance(grid.plot("iae_y2"), matplotlib.figure.Figure)

@@ -55,7 +55,8 @@ except ImportError:
 
 # The ready studies of fracpp.sweep_studies, re-exported by __getattr__ below.
 _STUDIES = ("StudyResult", "InverseResponseMap", "inverse_response_map", "IdentificationMonteCarlo",
-            "identification_monte_carlo", "RobustnessStudy", "robustness", "TuningGrid", "tuning_grid")
+            "identification_monte_carlo", "RobustnessStudy", "robustness", "TuningGrid", "tuning_grid",
+            "MpcTuningGrid", "mpc_tuning_grid")
 
 __all__ = ["map", "cases_of", "case_rng", "local_cluster", "SweepResult", *_STUDIES]
 

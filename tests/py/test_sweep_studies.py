@@ -259,8 +259,8 @@ def test_bad_input_raises_value_error_naming_the_parameter(call, match):
 
 
 def test_studies_are_reexported_lazily():
-    import fracpp.sweep_studies as studies
-    assert sweep.robustness is studies.robustness and "tuning_grid" in dir(sweep)
+    assert all(getattr(sweep, name) is getattr(studies, name) for name in studies.__all__)
+    assert {"tuning_grid", "mpc_tuning_grid"} <= set(dir(sweep))
     with pytest.raises(AttributeError):
         sweep.no_such_study  # noqa: B018
 

@@ -1,6 +1,7 @@
 """Benchmark: extremum seeking on the plasma impedance-matching case (dissertation sec. 5.7).
 
-Run: ``.venv/bin/python bench/bench_control_esc.py [--out out/esc] [--seeds 10] [--duration 30]``.
+Run: ``.venv/bin/python bench/bench_control_esc.py [--out out/esc] [--seeds 10] [--duration 30]
+[--c-initial 400]``.
 
 Seeded closed loops (fracpp.control.run_plasma_esc: the case and the block in one C++ call) of
   - the FO sliding-mode ESC (eqs. 4.40-4.43, q = 0.5),
@@ -19,6 +20,33 @@ Measured per controller, mean (worst) over the seeds:
 Targets (the dissertation's claims for the FO SM-ESC, sec. 5.7.3): reaching within 2 s including
 the actuator, and the load power within 2 % of the moving optimum under the drift.
 
+Measured with the defaults below (``--seeds 10``, 30 s; mean (worst) over the seeds; the optimum is
+at about 705 pF, so 400 pF starts below it and 1000 pF above it):
+
+  C0 = 400 pF                 reach (s)      err mean %  err max %      out of 2 %  P_r mean W  reached
+  FO SM-ESC (q=0.5)           7.00 (7.10)    0.37        1.87 (1.97)    0.00        5.1         10/10
+  IO SM-ESC (q=1)             inf            -           -              -           -           0/10
+  sine ESC a=40 pF            20.35 (20.50)  0.53        1.91 (1.99)    0.00        5.8         10/10
+  sine ESC a=10 pF            inf            -           -              -           -           0/10
+  C0 = 1000 pF (--c-initial 1000)
+  FO SM-ESC (q=0.5)           7.97 (8.00)    0.46        1.88 (1.97)    0.00        5.9         10/10
+  IO SM-ESC (q=1)             inf            -           -              -           -           0/10
+  sine ESC a=40 pF            14.23 (14.30)  43.27       83.70 (86.20)  87.95       433.8       10/10
+  sine ESC a=10 pF            inf            -           -              -           -           0/10
+
+So the FO SM-ESC holds the 2 % band of the moving optimum from both sides (worst 1.97 %) but does
+NOT reach within 2 s (worst 7.1 s from below, 8.0 s from above); the integer-order SM-ESC with the
+same parameters does not reach in 30 s (the dissertation: "much longer"). No setting of gamma0,
+gamma2, k_min, alpha, alpha1, k_r2 and y_r0 found by the seeded grid reaches within 2 s from both
+sides and holds 2 %: an ideal step command straight to the optimal C already needs 1.0 s through
+the actuator of eq. 5.28 to bring P_l within 2 %, and the sliding mode's first move is reversed
+after about 0.4 s because C lags the command (y does not rise as fast as the FO term's
+gamma2 D^q sgn(e) demands, so tau crosses a repelling manifold), which costs about 2 s more; a
+larger rho reaches sooner from one side (1.2-2.5 s) but then limit-cycles through the actuator lag
+with errors of 5-25 %. The earlier defaults (gamma0 = 600, k_min = 3, alpha = 5, k_r2 = 20)
+reached from 400 pF in 4.84 s but never from 1000 pF: rho decayed to about 12 pF/s, too slow for
+|h'| rho to follow y_r, because k_min = 3 overstated the lower bound of gamma1 |h'|.
+
 Figures under --out: esc_power.png / esc_capacitance.png (like figs. 5.50-5.51: power and C
 versus time for all controllers, seed 0), esc_recipe.png (fig. 5.46), esc_sweep.png (fig. 5.47:
 load power versus C for several recipes, 10 pF steps), and esc_table.csv. Last, the FO block's
@@ -35,11 +63,15 @@ import numpy as np
 import fracpp.control as fc
 
 DT = 0.01
-# The SM-ESC parameters (shared by q = 0.5 and q = 1): gamma0 / gamma1 = 600 W keeps the loop gain
-# gamma1 |h'| rho pi / gamma0 of the sliding mode below about 3 / s, which the actuator's lag
-# (double pole 0.74 at 10 Hz, 0.33 s each) tolerates; rho starts at ||y|| / k_min ~ 230 pF/s and
-# decays with alpha1 toward alpha + gamma1 k_r2 / k_min.
-FO = dict(gamma0=600.0, gamma1=1.0, gamma2=300.0, k_r2=20.0, y_r0=1100.0, k_min=3.0, alpha=5.0, alpha1=0.5)
+# The SM-ESC parameters (shared by q = 0.5 and q = 1), chosen by a seeded grid over gamma0, gamma2,
+# k_min, alpha, alpha1, k_r2 and y_r0 with starts on both sides of the optimum (400 and 1000 pF).
+# rho of Theorem 9 with k_min = 1 (|h'| of the sweep is about 1.4 W/pF on the flanks, so k = 1 is a
+# true lower bound there; k_min = 3 overstated it and left rho at about 12 pF/s once the ||y_t||
+# term had decayed, too slow to follow y_r from above the optimum): rho starts at ||y|| + alpha
+# ~ 750-1000 pF/s and decays with alpha1 = 0.5 toward alpha + gamma1 k_r2 = 19 pF/s, slow enough
+# for the actuator's lag (double pole 0.74 at 10 Hz) to hold the 2 % band. gamma0 = 300 W spaces the
+# sliding manifolds so that a wrong first move is turned back within about 1 s.
+FO = dict(gamma0=300.0, gamma1=1.0, gamma2=300.0, k_r2=2.0, y_r0=1100.0, k_min=1.0, alpha=17.0, alpha1=0.5)
 # The dither is slower than the actuator (1.26 rad/s, where the actuator lags about 0.9 rad, which
 # the demodulation phase compensates); the gain k scales as 1 / a so both have the same loop rate.
 SINE_LARGE = dict(a=40.0, omega=1.26, omega_h=0.3, omega_l=0.6, k=2.0, phase=0.9)

@@ -142,6 +142,19 @@ def test_sliding_mode_esc_finds_the_maximum_of_a_quadratic_map():
         assert np.max(np.abs(u[t > 10.0] - 3.0)) < 0.5, q
 
 
+def test_sliding_mode_esc_reaches_the_optimum_from_either_side():
+    # The known maximum of h is at u = 3; starts 3 below and 3 above it. The sliding manifolds
+    # tau = l gamma0 that attract depend on sgn(h'), so both sides must reach and stay.
+    h = lambda u: 5.0 - (u - 3.0) ** 2  # noqa: E731
+    for q in (0.5, 1.0):
+        for u0 in (0.0, 6.0):
+            esc = fc.SlidingModeEsc(dt=1e-3, q=q, gamma0=0.5, gamma2=2.0, k_r2=1.0, y_r0=6.0, u0=u0)
+            t, u, y = fc.run_esc(h, esc, 20.0)
+            assert abs(u[0] - 3.0) == 3.0
+            assert np.max(np.abs(u[t > 12.0] - 3.0)) < 0.5, (q, u0)
+            assert np.max(5.0 - y[t > 12.0]) < 0.25, (q, u0)
+
+
 def test_live_source_with_dt_and_step():
     class Source:
         dt = 0.01

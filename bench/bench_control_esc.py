@@ -43,9 +43,12 @@ the actuator of eq. 5.28 to bring P_l within 2 %, and the sliding mode's first m
 after about 0.4 s because C lags the command (y does not rise as fast as the FO term's
 gamma2 D^q sgn(e) demands, so tau crosses a repelling manifold), which costs about 2 s more; a
 larger rho reaches sooner from one side (1.2-2.5 s) but then limit-cycles through the actuator lag
-with errors of 5-25 %. The earlier defaults (gamma0 = 600, k_min = 3, alpha = 5, k_r2 = 20)
-reached from 400 pF in 4.84 s but never from 1000 pF: rho decayed to about 12 pF/s, too slow for
-|h'| rho to follow y_r, because k_min = 3 overstated the lower bound of gamma1 |h'|.
+with errors of 5-25 %. Neither a start-up reference from the first measurement (y_r0 = y(0) + d,
+d from 30 to 700 W; d = 400 W, about the default 1100 W, is the best) nor a slower ESC rate (dt =
+0.02, 0.05, 0.1 s, the last synchronous with the actuator) reaches within 2 s (3 seeds each).
+The earlier defaults (gamma0 = 600, k_min = 3, alpha = 5, k_r2 = 20) reached from 400 pF in
+4.84 s but never from 1000 pF: rho decayed to about 12 pF/s, too slow for |h'| rho to follow y_r,
+because k_min = 3 overstated the lower bound of gamma1 |h'|.
 
 Figures under --out: esc_power.png / esc_capacitance.png (like figs. 5.50-5.51: power and C
 versus time for all controllers, seed 0), esc_recipe.png (fig. 5.46), esc_sweep.png (fig. 5.47:

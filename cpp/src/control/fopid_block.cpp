@@ -371,14 +371,7 @@ FoPidBlock::FoPidBlock(const FoPid& controller, const FoPidBlockOptions& options
   }
 
   if (o.realization == BlockRealization::kernel) {
-    require_in_range(o.tol, 1e-14, 1e-2, "tol", true, true);
-    if (o.window < 1 || o.window > 100000) {
-      throw std::invalid_argument("window must be in [1, 100000], got " + std::to_string(o.window));
-    }
-    require_finite(o.horizon_steps, "horizon_steps");
-    if (!(o.horizon_steps >= 10.0 * static_cast<double>(o.window))) {
-      throw std::invalid_argument("horizon_steps must be >= 10 * window, got " + detail::format_double(o.horizon_steps));
-    }
+    validate_kernel_memory(o.tol, o.window, o.horizon_steps);
     if (c.ki != 0.0) integral_ = std::make_unique<KernelChannel>(false, c.lambda, o.dt, o.tol, o.window, o.horizon_steps);
     if (c.kd != 0.0) {
       if (c.tf > 0.0) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "fracpp/common/validate.hpp"
@@ -121,6 +122,17 @@ void exponential_moments(double z, double mu[3]) {
   mu[0] = -std::expm1(-z) / z;
   mu[1] = (mu[0] - ez) / z;
   mu[2] = (2.0 * mu[1] - ez) / z;
+}
+
+void validate_kernel_memory(double tol, Eigen::Index window, double horizon_steps) {
+  require_in_range(tol, 1e-14, 1e-2, "tol", true, true);
+  if (window < 1 || window > 100000) {
+    throw std::invalid_argument("window must be in [1, 100000], got " + std::to_string(window));
+  }
+  require_finite(horizon_steps, "horizon_steps");
+  if (!(horizon_steps >= 10.0 * static_cast<double>(window))) {
+    throw std::invalid_argument("horizon_steps must be >= 10 * window, got " + detail::format_double(horizon_steps));
+  }
 }
 
 }  // namespace fracpp

@@ -8,6 +8,7 @@
 
 #include "fracpp/calculus/weights.hpp"
 #include "fracpp/common/validate.hpp"
+#include "fracpp/solvers/soe.hpp"
 
 namespace fracpp {
 
@@ -24,15 +25,7 @@ FractionalStepper::FractionalStepper(std::shared_ptr<const FodeModel> model, dou
     : model_(std::move(model)), dt_(dt), options_(options) {
   if (!model_) throw std::invalid_argument("model must not be null");
   require_positive(dt_, "dt");
-  require_in_range(options_.tol, 1e-14, 1e-2, "tol", true, true);
-  if (options_.window < 1 || options_.window > 100000) {
-    throw std::invalid_argument("window must be in [1, 100000], got " + std::to_string(options_.window));
-  }
-  require_finite(options_.horizon_steps, "horizon_steps");
-  if (!(options_.horizon_steps >= 10.0 * static_cast<double>(options_.window))) {
-    throw std::invalid_argument("horizon_steps must be >= 10 * window, got " +
-                                detail::format_double(options_.horizon_steps));
-  }
+  validate_kernel_memory(options_.tol, options_.window, options_.horizon_steps);
   if (options_.max_iterations < 1 || options_.max_iterations > 1000) {
     throw std::invalid_argument("max_iterations must be in [1, 1000], got " +
                                 std::to_string(options_.max_iterations));

@@ -42,6 +42,11 @@ KernelSoe fractional_kernel_soe(double alpha, double t_min, double t_max, double
 /// spaced points of [t_min, t_max].
 double kernel_soe_error(const KernelSoe& soe, Eigen::Index n_points = 2000);
 
+/// Checks the options of a bounded-memory kernel (the stepper, the FO-PID block's kernel
+/// realization, the extremum seeker's R-L operator): tol in [1e-14, 1e-2], window in [1, 100000]
+/// exact intervals, horizon_steps >= 10 window. Throws std::invalid_argument naming the option.
+void validate_kernel_memory(double tol, Eigen::Index window, double horizon_steps);
+
 /// mu_k(z) = int_0^1 r^k e^(-z r) dr for k = 0, 1, 2 (z >= 0): the exact integrals of one
 /// exponential mode against the two hat functions of a step, which the bounded-memory product
 /// integration of the stepper and of the FO-PID block needs per mode.

@@ -34,20 +34,27 @@ void require_limits(double u0, double u_min, double u_max) {
 
 double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
+/// One block's update over a whole record (the `run` of both seekers).
+template <class Block>
+void run_block(Block& block, const Eigen::Ref<const Eigen::VectorXd>& measurement, Eigen::Ref<Eigen::VectorXd> output) {
+  if (output.size() != measurement.size()) {
+    throw std::invalid_argument("measurement and output must have the same length, got " +
+                                std::to_string(measurement.size()) + " and " + std::to_string(output.size()));
+  }
+  require_all_finite(measurement.data(), measurement.data() + measurement.size(), "measurement");
+  for (Eigen::Index k = 0; k < measurement.size(); ++k) {
+    check_interrupt_every(static_cast<std::size_t>(k));
+    output(k) = block.update(measurement(k));
+  }
+}
+
 }  // namespace
 
 HeldFractionalIntegral::HeldFractionalIntegral(const HeldFractionalIntegralOptions& options) : options_(options) {
   const HeldFractionalIntegralOptions& o = options_;
   require_positive(o.dt, "dt");
   require_in_range(o.alpha, 0.0, 1.0, "alpha", true, false);
-  require_in_range(o.tol, 1e-14, 1e-2, "tol", true, true);
-  if (o.window < 1 || o.window > 100000) {
-    throw std::invalid_argument("window must be in [1, 100000], got " + std::to_string(o.window));
-  }
-  require_finite(o.horizon_steps, "horizon_steps");
-  if (!(o.horizon_steps >= 10.0 * static_cast<double>(o.window))) {
-    throw std::invalid_argument("horizon_steps must be >= 10 * window, got " + detail::format_double(o.horizon_steps));
-  }
+  validate_kernel_memory(o.tol, o.window, o.horizon_steps);
   if (o.alpha > 0.0) {
     const double scale = std::pow(o.dt, o.alpha) / std::tgamma(o.alpha + 1.0);
     b_.resize(static_cast<std::size_t>(o.window));
@@ -171,15 +178,7 @@ double SlidingModeEsc::update(double y) {
 }
 
 void SlidingModeEsc::run(const Eigen::Ref<const Eigen::VectorXd>& measurement, Eigen::Ref<Eigen::VectorXd> output) {
-  if (output.size() != measurement.size()) {
-    throw std::invalid_argument("measurement and output must have the same length, got " +
-                                std::to_string(measurement.size()) + " and " + std::to_string(output.size()));
-  }
-  require_all_finite(measurement.data(), measurement.data() + measurement.size(), "measurement");
-  for (Eigen::Index k = 0; k < measurement.size(); ++k) {
-    check_interrupt_every(static_cast<std::size_t>(k));
-    output(k) = update(measurement(k));
-  }
+  run_block(*this, measurement, output);
 }
 
 SinusoidalEsc::SinusoidalEsc(const SinusoidalEscOptions& options) : options_(options) {
@@ -224,15 +223,7 @@ double SinusoidalEsc::update(double y) {
 }
 
 void SinusoidalEsc::run(const Eigen::Ref<const Eigen::VectorXd>& measurement, Eigen::Ref<Eigen::VectorXd> output) {
-  if (output.size() != measurement.size()) {
-    throw std::invalid_argument("measurement and output must have the same length, got " +
-                                std::to_string(measurement.size()) + " and " + std::to_string(output.size()));
-  }
-  require_all_finite(measurement.data(), measurement.data() + measurement.size(), "measurement");
-  for (Eigen::Index k = 0; k < measurement.size(); ++k) {
-    check_interrupt_every(static_cast<std::size_t>(k));
-    output(k) = update(measurement(k));
-  }
+  run_block(*this, measurement, output);
 }
 
 }  // namespace fracpp::control

@@ -10,6 +10,7 @@ import pytest
 
 import fracpp
 import fracpp.sweep as sweep
+from fracpp.sweep import _map
 
 T_GRID = np.linspace(0.0, 5.0, 201)
 GRID = {"K": [0.5, 2.0], "T": [1.0, 3.0], "alpha": [0.5, 0.8, 1.2]}
@@ -56,7 +57,7 @@ def test_grid_on_two_workers_is_bit_identical_to_the_serial_loop(client):
 
 def test_record_array_without_pandas(client, monkeypatch):
     res = sweep.map(ml_value, {"alpha": [1.0, 2.5], "x": [0.0, 1.0]}, client=client, progress=False)
-    monkeypatch.setattr(sweep, "_pd", None)
+    monkeypatch.setattr(_map, "_pd", None)
     rec = res.table
     assert isinstance(rec, np.recarray) and rec.dtype.names == ("alpha", "x", "value", "ok", "error")
     np.testing.assert_array_equal(rec["ok"], [True, True, False, False])
@@ -108,11 +109,11 @@ def test_checkpoint_resume_gives_the_uninterrupted_table(client, tmp_path, monke
     def run(fn, folder):
         with monkeypatch.context() as m:
             if fmt == "csv":
-                m.setattr(sweep, "_pd", None)
+                m.setattr(_map, "_pd", None)
             return sweep.map(fn, grid, client=client, chunk=2, progress=False, checkpoint=folder)
 
     # Ctrl-C reaches the client after 3 chunks are saved.
-    save = sweep._Checkpoint.save
+    save = _map._Checkpoint.save
     saves = []
 
     def interrupting_save(self, k, start, rows):
@@ -122,10 +123,10 @@ def test_checkpoint_resume_gives_the_uninterrupted_table(client, tmp_path, monke
         save(self, k, start, rows)
 
     folder = tmp_path / "resumed"
-    monkeypatch.setattr(sweep._Checkpoint, "save", interrupting_save)
+    monkeypatch.setattr(_map._Checkpoint, "save", interrupting_save)
     with pytest.raises(KeyboardInterrupt):
         run(ml_value, folder)
-    monkeypatch.setattr(sweep._Checkpoint, "save", save)
+    monkeypatch.setattr(_map._Checkpoint, "save", save)
     chunks = [f for f in os.listdir(folder) if f.startswith("chunk_")]
     assert len(chunks) == 3 and all(f.endswith(f".{fmt}") for f in chunks)
     saved = len(chunks)
@@ -156,7 +157,7 @@ def test_a_csv_checkpoint_resumes_with_parquet_available(client, tmp_path, monke
     full = sweep.map(ml_value, grid, client=client, chunk=2, progress=False).table
     folder = tmp_path / "mixed"
     with monkeypatch.context() as m:
-        m.setattr(sweep, "_pd", None)
+        m.setattr(_map, "_pd", None)
         sweep.map(ml_value, grid, client=client, chunk=2, progress=False, checkpoint=folder)
     os.remove(folder / "chunk_000001.csv")
     res = sweep.map(ml_value, grid, client=client, chunk=2, progress=False, checkpoint=folder)

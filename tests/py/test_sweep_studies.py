@@ -15,7 +15,7 @@ import scipy.special
 
 import fracpp
 import fracpp.sweep as sweep
-import fracpp.sweep_studies as studies
+import fracpp.sweep.studies as studies
 from fracpp.control import fopi, tune_fopi
 from fracpp.identify import Relay
 from fracpp.lab import SimulatedPlatform
@@ -258,7 +258,7 @@ def test_bad_input_raises_value_error_naming_the_parameter(call, match):
         call()
 
 
-def test_studies_are_reexported_lazily():
+def test_fracpp_sweep_exports_every_study():
     assert all(getattr(sweep, name) is getattr(studies, name) for name in studies.__all__)
     assert {"tuning_grid", "mpc_tuning_grid"} <= set(dir(sweep))
     with pytest.raises(AttributeError):

@@ -1,27 +1,5 @@
-"""Parameter sweeps and Monte Carlo studies on Dask (``dask.distributed``).
-
-:func:`map` evaluates a function over a grid of parameters or a list of cases on a Dask cluster
-(a local one it starts itself, an existing :class:`distributed.Client`, or a scheduler address)
-and returns a tidy table with one row per case, failed cases included. Seeds are spawned per
-case from one root seed (numpy ``SeedSequence``), so a result does not depend on the number of
-workers, the chunking or the order in which the chunks finish; finished chunks can be written to
-a checkpoint folder so that an interrupted study resumes where it stopped.
-
-``import fracpp`` does not import this module nor Dask: ``import fracpp.sweep`` does (Dask is the
-optional extra ``fracpp[distributed]``).
-
-The ready studies of :mod:`fracpp.sweep_studies` (:func:`inverse_response_map`,
-:func:`identification_monte_carlo`, :func:`robustness`, :func:`tuning_grid` and their result
-classes) are reachable from here too, imported on first use.
-
-Examples
---------
->>> import fracpp, fracpp.sweep
->>> res = fracpp.sweep.map(lambda alpha, t: float(fracpp.mittag_leffler(-t ** alpha, alpha)),
-...                        {"alpha": [0.5, 0.9], "t": [1.0, 2.0]}, progress=False)
->>> res.table.columns.tolist()
-['alpha', 't', 'value', 'ok', 'error']
-"""
+"""The engine of :mod:`fracpp.sweep`: :func:`map`, its result, seeds, checkpoints and the local
+cluster (the ready studies in :mod:`fracpp.sweep.studies` build on it)."""
 import contextlib
 import csv
 import hashlib
@@ -53,12 +31,7 @@ try:
 except ImportError:
     _tqdm = None
 
-# The ready studies of fracpp.sweep_studies, re-exported by __getattr__ below.
-_STUDIES = ("StudyResult", "InverseResponseMap", "inverse_response_map", "IdentificationMonteCarlo",
-            "identification_monte_carlo", "RobustnessStudy", "robustness", "TuningGrid", "tuning_grid",
-            "MpcTuningGrid", "mpc_tuning_grid")
-
-__all__ = ["map", "cases_of", "case_rng", "local_cluster", "SweepResult", *_STUDIES]
+__all__ = ["map", "cases_of", "case_rng", "local_cluster", "SweepResult"]
 
 _MANIFEST = "manifest.json"
 
@@ -475,16 +448,3 @@ def _fill(vals):
 
 def _is_object(vals):
     return any(isinstance(v, (np.ndarray, dict)) for v in vals)
-
-
-def __getattr__(name):
-    """The ready studies, from :mod:`fracpp.sweep_studies` (which builds on this module) on first
-    use (PEP 562)."""
-    if name in _STUDIES:
-        from . import sweep_studies
-        return getattr(sweep_studies, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(list(globals()) + list(_STUDIES))

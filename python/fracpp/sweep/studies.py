@@ -11,7 +11,7 @@ relay as its parameters), so a study runs unchanged on a remote cluster where fr
 installed. A checkpoint folder belongs to one study: its manifest names the cases, not the plant
 or the controller, so give each study its own folder.
 
-The studies are re-exported by :mod:`fracpp.sweep`:
+The studies are exported by :mod:`fracpp.sweep` too:
 
 >>> import fracpp, fracpp.sweep
 >>> res = fracpp.sweep.inverse_response_map(np.linspace(0.3, 1.0, 8), np.linspace(0.1, 1.8, 10),
@@ -24,18 +24,18 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from .control.mpc import Mpc
-from .control.mpc_model import switched_mpc_model
-from .control.pid import FoPid
-from .control.robustness import gain_robustness
-from .control.tuning import tune_fopi, tune_fopid
-from .identify.fopdt import fopdt_from_relays
-from .identify.mimo import fopdt_parameters
-from .identify.relay import Relay, relay_experiment
-from .lab.mpc_study import AMBIENT_C, REFERENCE_C, TS, U_LIMIT, SimulatedPlatform, peltier_models, run_study_loop
-from .lti import Fotf
-from .sweep import map as sweep_map
-from .timeresp import inverse_response_metrics, plot_inverse_response_map
+from ..control.mpc import Mpc
+from ..control.mpc_model import switched_mpc_model
+from ..control.pid import FoPid
+from ..control.robustness import gain_robustness
+from ..control.tuning import tune_fopi, tune_fopid
+from ..identify.fopdt import fopdt_from_relays
+from ..identify.mimo import fopdt_parameters
+from ..identify.relay import Relay, relay_experiment
+from ..lab.mpc_study import AMBIENT_C, REFERENCE_C, TS, U_LIMIT, SimulatedPlatform, peltier_models, run_study_loop
+from ..lti import Fotf
+from ._map import map as sweep_map
+from ..timeresp import inverse_response_metrics, plot_inverse_response_map
 
 __all__ = ["StudyResult", "InverseResponseMap", "inverse_response_map", "IdentificationMonteCarlo",
            "identification_monte_carlo", "RobustnessStudy", "robustness", "TuningGrid", "tuning_grid",

@@ -262,3 +262,16 @@ def test_moving_average_of_the_metrics():
     ref = np.array([np.mean(y[max(k - 2, 0):min(k + 2, 10)]) for k in range(10)])
     np.testing.assert_allclose(ms._moving_average(y, 4), ref, rtol=1e-15)
     np.testing.assert_array_equal(ms._moving_average(y, 1), y)
+
+
+def test_moving_average_leaves_missing_readings_out():
+    # a reading that is not ok (NaN) must not poison the running sum of the rest of the record
+    rng = np.random.default_rng(3)
+    y = rng.normal(size=40)
+    y[[0, 7, 8, 30]] = np.nan
+    width = 5
+    ref = np.array([np.nanmean(y[max(k - width // 2, 0):min(k - width // 2 + width, y.size)])
+                    for k in range(y.size)])
+    np.testing.assert_allclose(ms._moving_average(y, width), ref, rtol=1e-13)
+    gap = np.full(12, np.nan)
+    assert np.isnan(ms._moving_average(np.r_[gap, 1.0, 2.0], 3)[:10]).all()

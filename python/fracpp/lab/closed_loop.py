@@ -192,8 +192,11 @@ class _TickPlatform(BoardPlatform):
 
 
 def _segment_metrics(t, y, r, y_start, load, period):
-    on = t >= 0
+    # samples without a good reading (NaN) are left out, not taken as a temperature
+    on = (t >= 0) & np.isfinite(y)
     t, y, r = t[on], y[on], r[on]
+    if t.size < 2:
+        return SegmentMetrics(math.nan, math.nan, math.nan, math.nan, math.nan)
     iae = float(np.sum(np.abs(y - r)) * period)
     after = t >= t[0] + 2.0
     peak = float(np.max(np.abs(y[after] - r[after]))) if np.any(after) else math.nan

@@ -646,14 +646,20 @@ class StudyRun:
 
 
 def _moving_average(y, width):
-    """Centred moving average over ``width`` samples (fewer at the ends)."""
+    """Centred moving average over ``width`` samples (fewer at the ends) of the finite samples:
+    a missing reading (NaN, e.g. before a sensor's first good one) is left out of its windows
+    instead of poisoning the running sum; NaN where a window holds no finite sample."""
     if width <= 1:
         return y
-    c = np.concatenate([[0.0], np.cumsum(y)])
+    good = np.isfinite(y)
+    c = np.concatenate([[0.0], np.cumsum(np.where(good, y, 0.0))])
+    n = np.concatenate([[0], np.cumsum(good)])
     k = np.arange(y.size)
     lo = np.maximum(k - width // 2, 0)
     hi = np.minimum(k - width // 2 + width, y.size)
-    return (c[hi] - c[lo]) / (hi - lo)
+    count = n[hi] - n[lo]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(count > 0, (c[hi] - c[lo]) / np.maximum(count, 1), np.nan)
 
 
 def run_study_loop(platform, controller, name, reference=REFERENCE_C, duration=150.0,

@@ -95,17 +95,21 @@ def test_d_alpha_weights_are_grunwald_letnikov_binomials(alpha):
     np.testing.assert_allclose(ilc.learning_weights, mp, rtol=1e-12, atol=1e-12)
 
 
+def learning_law(kind):
+    """The P law (gain 1.5) or the D^0.5 law (gain 1) with the delay shift, and its learning
+    weights written here: a 1.5 at lag 0, or the Grunwald-Letnikov weights of order 0.5 / DT^0.5."""
+    if kind == "p":
+        w = np.zeros(N)
+        w[0] = 1.5
+        return Ilc(N, DT, p_gain=1.5, shift=DELAY), w
+    return Ilc(N, DT, d_gain=1.0, alpha=0.5, shift=DELAY), DT ** -0.5 * gl_weights(0.5, N)
+
+
 @pytest.mark.parametrize("kind", ["p", "d_alpha"])
 def test_lifted_contraction_factor_matches_numpy(kind):
     G = fracpp.tf("exp(-0.2 s)/(s + 1)")
     h = tustin_markov([1.0], [1.0, 1.0], DT, N, DELAY)
-    if kind == "p":
-        ilc = Ilc(N, DT, p_gain=1.5, shift=DELAY)
-        w = np.zeros(N)
-        w[0] = 1.5
-    else:
-        ilc = Ilc(N, DT, d_gain=1.0, alpha=0.5, shift=DELAY)
-        w = DT ** -0.5 * gl_weights(0.5, N)
+    ilc, w = learning_law(kind)
     M = lifted(h, w, DELAY)
     np.testing.assert_allclose(ilc_iteration_matrix(G, ilc), M, atol=1e-10)
     c = ilc_convergence(G, ilc)
@@ -122,13 +126,7 @@ def test_error_recursion_is_the_lifted_matrix_power(kind):
     t = np.arange(N) * DT
     r = np.where(np.arange(N) < DELAY, 0.0, 1.0 - np.cos(0.15 * (np.arange(N) - DELAY)))
     h = tustin_markov([1.0], [1.0, 1.0], DT, N, DELAY)
-    if kind == "p":
-        ilc = Ilc(N, DT, p_gain=1.5, shift=DELAY)
-        w = np.zeros(N)
-        w[0] = 1.5
-    else:
-        ilc = Ilc(N, DT, d_gain=1.0, alpha=0.5, shift=DELAY)
-        w = DT ** -0.5 * gl_weights(0.5, N)
+    ilc, w = learning_law(kind)
     M = lifted(h, w, DELAY)
     process = tustin_process([1.0], [1.0, 1.0], DT, DELAY)
     for plant, tol in ((process, 1e-12), (fracpp.tf("exp(-0.2 s)/(s + 1)"), 1e-8)):

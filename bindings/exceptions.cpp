@@ -37,6 +37,10 @@ PendingError g_pending;  // main thread only
 
 bool python_interrupt_check() {
   if (PyThread_get_thread_ident() != g_main_thread || !Py_IsInitialized()) return false;
+  // Sticky: while a handler's exception waits to be raised, every later check reports it too, so
+  // an interrupt that some layer abandoned without unwinding (a C callback interface) is reported
+  // again at the next poll instead of being lost.
+  if (g_pending.type != nullptr) return true;
   py::gil_scoped_acquire gil;
   if (PyErr_CheckSignals() == 0) return false;
   Py_XDECREF(g_pending.type);

@@ -5,6 +5,7 @@
 #include <complex>
 #include <stdexcept>
 
+#include "fracpp/common/interrupt.hpp"
 #include "fracpp/control/optimal.hpp"
 #include "fracpp/control/rules.hpp"
 
@@ -152,6 +153,32 @@ TEST(Loop, MaximumSensitivityMatchesADenseScan) {
   }
   EXPECT_GE(ms, best - 1e-12);
   EXPECT_LE(ms, best * (1 + 1e-8));
+}
+
+int g_polls = 0;
+int g_interrupt_at = 0;  // 0: never
+bool count_polls() { return ++g_polls == g_interrupt_at; }
+
+TEST(Optimize, AnInterruptStopsTheSearchWhereverItLands) {
+  // The search polls between evaluations and inside each loop simulation; an interrupt at any of
+  // those polls must end the call with Interrupted, never be taken for a failed evaluation.
+  const fracpp::Fotf g = fopdt(1.0, 2.0, 0.5, 0.5).to_fotf();
+  OptimalTuningOptions o;
+  o.form = OptimalForm::fopid;
+  o.max_evaluations = 20;
+  const fracpp::InterruptCheck previous = fracpp::set_interrupt_check(&count_polls);
+  g_polls = 0;
+  g_interrupt_at = 0;
+  static_cast<void>(optimize_fopid(g, o));  // uninterrupted: counts the polls
+  const int polls = g_polls;
+  ASSERT_GT(polls, 2 * o.max_evaluations);
+  for (int k = 0; k < 12; ++k) {
+    g_polls = 0;
+    g_interrupt_at = 1 + k * (polls - 1) / 11;
+    EXPECT_THROW(optimize_fopid(g, o), fracpp::Interrupted) << "interrupt at poll " << g_interrupt_at << " of " << polls;
+    EXPECT_EQ(g_polls, g_interrupt_at);
+  }
+  fracpp::set_interrupt_check(previous);
 }
 
 TEST(Optimize, IntegerPiBeatsTheRulesAndMeetsMs) {

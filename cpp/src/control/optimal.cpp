@@ -422,14 +422,17 @@ OptimalTuning optimize_fopid(const Fotf& G, const OptimalTuningOptions& o) {
   const double cost_scale = std::isfinite(best_e.cost) && best_e.cost > 0.0 ? best_e.cost : 1.0;
   const std::function<const LoopCost&(const double*)> at = [&](const double* z) -> const LoopCost& {
     if (!st.z.empty() && std::equal(st.z.begin(), st.z.end(), z)) return st.e;
+    // NLopt maps any exception of a callback to a failure, so an interrupt (here or inside the
+    // loop's simulation) is noted and rethrown after opt.optimize() returns.
     try {
       check_interrupt();
+      st.z.assign(z, z + dim);
+      st.e = run(co.controller(st.z));
     } catch (const Interrupted&) {
+      st.z.clear();
       st.interrupted = true;
       throw nlopt::forced_stop();
     }
-    st.z.assign(z, z + dim);
-    st.e = run(co.controller(st.z));
     if (feasible(st.e) && (!have_best || st.e.cost < best_e.cost)) {
       best_e = st.e;
       best_z = st.z;

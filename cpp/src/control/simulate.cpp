@@ -126,7 +126,6 @@ LoopSimulation simulate_loop(const Fotf& plant, const FoPid& controller, const F
       out.e(k) = reference(k) - y;
     }
   } catch (const std::runtime_error& err) {
-    if (dynamic_cast<const Interrupted*>(&err) != nullptr) throw;
     out.success = false;
     out.message = std::string("the simulation stopped: ") + err.what();
     for (Eigen::VectorXd* v : {&out.t, &out.y, &out.u, &out.e, &out.reference, &out.disturbance}) {

@@ -500,11 +500,11 @@ double nlopt_objective(unsigned, const double* x, double*, void* data) {
   auto* o = static_cast<PidObjective*>(data);
   try {
     check_interrupt();
+    return (*o)(o->full(x).data());
   } catch (const Interrupted&) {
     o->interrupted = true;
     throw nlopt::forced_stop();
   }
-  return (*o)(o->full(x).data());
 }
 
 TuningResult tune_fopid_impl(const Plant& p, const FrequencySpecs& specs, const TuningOptions& o) {

@@ -23,7 +23,8 @@ NloptOutcome nlopt_minimize(const std::function<double(const double*)>& f, std::
   o.set_lower_bounds(lower);
   o.set_upper_bounds(upper);
   // NLopt swallows exceptions thrown by the objective (nlopt.hpp maps them to a failure code),
-  // so an interrupt is noted here, stops the run as nlopt::forced_stop and is rethrown below.
+  // so an interrupt, here or anywhere inside f, is noted, stops the run as nlopt::forced_stop
+  // and is rethrown below.
   struct Objective {
     const std::function<double(const double*)>* f;
     bool interrupted = false;
@@ -32,11 +33,11 @@ NloptOutcome nlopt_minimize(const std::function<double(const double*)>& f, std::
     auto* d = static_cast<Objective*>(p);
     try {
       check_interrupt();
+      return (*d->f)(z);
     } catch (const Interrupted&) {
       d->interrupted = true;
       throw nlopt::forced_stop();
     }
-    return (*d->f)(z);
   };
   o.set_min_objective(objective, &data);
   o.set_maxeval(s.max_evaluations);

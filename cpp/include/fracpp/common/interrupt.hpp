@@ -6,15 +6,20 @@
 /// every few thousand iterations, which throws Interrupted when the check says so.
 
 #include <cstddef>
-#include <stdexcept>
 
 namespace fracpp {
 
 /// Thrown by check_interrupt() when the installed check reports an interrupt; the computation
 /// is abandoned (no partial result). The Python bindings turn it into KeyboardInterrupt.
-class Interrupted : public std::runtime_error {
+///
+/// It deliberately does not derive from std::exception (as boost::thread_interrupted does not):
+/// an interrupt is not an error, and the library's many `catch (const std::exception&)` that turn
+/// a failed evaluation into "infeasible" or a result's message must not swallow it. Code that
+/// calls back into the library from a C interface that catches everything (NLopt's C++ wrapper
+/// maps any exception to a failure) notes the interrupt itself and rethrows it afterwards.
+class Interrupted {
  public:
-  Interrupted() : std::runtime_error("interrupted") {}
+  const char* what() const noexcept { return "interrupted"; }
 };
 
 /// A check that returns true when the running computation should stop. It may be called from

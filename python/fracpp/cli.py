@@ -377,6 +377,9 @@ def _parser():
     demo.add_argument("--quick", action="store_true", help="a reduced lab workflow (for tests)")
     demo.add_argument("--lockstep", action="store_true",
                       help="emulator clock in lockstep with the host (reproducible, no real time)")
+    demo.add_argument("--seed", type=int, default=1,
+                      help="the emulators' seed (noise, sensor read errors): the identification's "
+                           "emulator takes it, the closed loop's the next one")
 
     mp = sub.add_parser("mpc-study", formatter_class=_Formatter,
                         help="section 5.6: FO MPC against integer MPC and decentralized PI on the "
@@ -649,7 +652,7 @@ def main(argv: list[str] | None = None) -> int:
                 from .demo import run_demo
 
                 run_demo(args.out, lab=not args.no_lab, speed=args.speed, quick=args.quick,
-                         lockstep=args.lockstep)
+                         lockstep=args.lockstep, seed=args.seed)
                 return 0
             if args.command == "mpc-study":
                 return _mpc_study(args)

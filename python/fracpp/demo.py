@@ -32,7 +32,7 @@ DEMO_SPEED = 100.0
 
 
 def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,
-             quick: bool = False, lockstep: bool = False) -> list[pathlib.Path]:
+             quick: bool = False, lockstep: bool = False, seed: int = 1) -> list[pathlib.Path]:
     """Run the showcase, print its figures of merit and return the paths written.
 
     Parameters
@@ -47,6 +47,8 @@ def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,
     lockstep : bool
         Run the emulator in lockstep (its clock advances only while the host waits): the
         report is then the same on every run and machine, produced as fast as the host goes.
+    seed : int
+        The emulators' seed (:func:`run_lab_demo`).
     """
     import fracpp
 
@@ -148,7 +150,8 @@ def run_demo(out: str = "out", lab: bool = True, speed: float | None = None,
 
     print("\nFigures: " + ", ".join(str(p) for p in written))
     if lab:
-        written += run_lab_demo(folder / "lab", speed=speed, quick=quick, lockstep=lockstep)
+        written += run_lab_demo(folder / "lab", speed=speed, quick=quick, lockstep=lockstep,
+                                seed=seed)
     return written
 
 
@@ -204,14 +207,16 @@ def _explain_oustaloup(fracpp, alpha, wb, wh):
 DEMO_CONTROL_SPEED = 20.0
 
 
-def run_lab_demo(out, speed=None, quick=False, lockstep=False, control_speed=None):
+def run_lab_demo(out, speed=None, quick=False, lockstep=False, control_speed=None, seed=1,
+                 result=False):
     """The section-7.1 workflow on the emulator, from the experiments to the controllers
     running in closed loop; returns the report and figure paths.
 
     The identification and validation run on an emulator at ``speed`` (default
     :data:`DEMO_SPEED`), the closed-loop runs on a second one at ``control_speed`` (default
-    :data:`DEMO_CONTROL_SPEED`), the same plant. ``quick``: one element, no validation or
-    control (for tests).
+    :data:`DEMO_CONTROL_SPEED`), the same plant, seeded ``seed`` and ``seed + 1`` (noise,
+    sensor read errors). ``quick``: one element, no validation or control (for tests).
+    ``result``: return the :class:`~fracpp.lab.workflow.WorkflowResult` instead.
     """
     from .lab import connect
     from .lab.workflow import DEFAULT_RELAY, platform_workflow
@@ -227,8 +232,8 @@ def run_lab_demo(out, speed=None, quick=False, lockstep=False, control_speed=Non
               relay=dict(DEFAULT_RELAY, precondition=100.0)) if quick else {}
     # generous link timeouts: on a loaded machine the emulator thread can be late to answer
     link = dict(in_process=True, timeout=0.2, retries=5, lockstep=lockstep)
-    with connect("emulator", speed=speed, seed=1, **link) as board, \
-            connect("emulator", speed=control_speed, seed=2, **link) as control:
+    with connect("emulator", speed=speed, seed=int(seed), **link) as board, \
+            connect("emulator", speed=control_speed, seed=int(seed) + 1, **link) as control:
         res = platform_workflow(board, out, progress=lambda text: print(f"  {text}", flush=True),
                                 control_board=control, **kw)
     print(f"  {'ok' if res.success else 'INCOMPLETE'}: {res.message}")
@@ -239,4 +244,6 @@ def run_lab_demo(out, speed=None, quick=False, lockstep=False, control_speed=Non
         print("  " + winner(res.runs.runs)[1])
     print(f"  {res.device_seconds:.0f} s of device time in {res.wall_seconds:.1f} s wall")
     print(f"  report: {res.report_md}, {res.report_html}")
+    if result:
+        return res
     return [res.report_md, res.report_html] + list(res.figures)

@@ -114,3 +114,72 @@ def test_a_stall_beyond_the_lease_is_fitted_with_the_applied_input_and_without_t
     assert abs(fit.params["K"] / truth["K"] - 1.0) < 0.03
     assert abs(fit.params["T"] / truth["T"] - 1.0) < 0.10
     assert abs(fit.params["alpha"] - truth["alpha"]) < 0.05
+
+
+def _ml_step(t, K, T, alpha):
+    """Unit-step response K (1 - E_alpha(-t^alpha / T)) of K / (T s^alpha + 1), by the
+    Mittag-Leffler series in mpmath at 40 digits (independent of fracpp)."""
+    import mpmath
+
+    mpmath.mp.dps = 40
+    # |z| <= 11 here: the terms peak near e^(|z|^(1/alpha)) ~ 1e9 and fall below 1e-25 within
+    # 200 terms
+    inv_gamma = [1 / mpmath.gamma(alpha * k + 1) for k in range(200)]
+    out = []
+    for x in t:
+        z = -mpmath.mpf(x) ** alpha / T if x > 0 else mpmath.mpf(0)
+        e, zk = mpmath.mpf(0), mpmath.mpf(1)
+        for k, g in enumerate(inv_gamma):
+            term = zk * g
+            e += term
+            if k > 20 and abs(term) < 1e-25:
+                break
+            zk *= z
+        out.append(float(K * (1 - e)))
+    return np.array(out)
+
+
+def test_a_staircase_is_fitted_with_the_input_it_commanded():
+    # a weak element's record: 300 s at u0 = -45, then 300 s at the relays' -130 (platform_
+    # element with `swing`), here at dt = 1 s; sample k at (k + 1) dt ends the period its input
+    # was commanded for
+    K, T, alpha, dt, n = -0.035, 15.9, 0.8, 1.0, 300
+    step = _ml_step(dt * np.arange(1, 2 * n + 1), K, T, alpha)
+    ys = -45.0 * step + (-85.0) * np.r_[np.zeros(n), step[:n]]
+    cmd = np.r_[np.full(n, -45.0), np.full(n, -130.0)]
+    src = type("Source", (), {"dt": dt})()
+    fit = _fit_step(src, ys, [None] * ys.size, None, cmd)
+    assert fit.success, fit.message
+    assert fit.params["K"] == pytest.approx(K, rel=2e-3)
+    assert fit.params["T"] == pytest.approx(T, rel=1e-2)
+    assert fit.params["alpha"] == pytest.approx(alpha, abs=5e-3)
+    # the same record taken as one step to -45 is a wrong model: K 2.9 times too large
+    wrong = _fit_step(src, ys, [None] * ys.size, None, -45.0)
+    assert not (wrong.success and abs(wrong.params["K"] / K - 1) < 0.5)
+
+
+@pytest.mark.parametrize("inp, K, T", [(1, -0.035, 15.9), (0, -0.158, 15.7)])
+def test_a_weak_element_gets_the_relay_amplitude_of_the_swing(inp, K, T):
+    """y1 <- u2 (|K| 0.035, eq. 5.14) through the lockstep emulator: |K| 30 counts is 1 degC,
+    below DEFAULT_RELAY's swing of 4 degC, so its relays run with 4 / |K| counts (at most what
+    fits above -250 with the top level -5 kept) around the lower point; the diagonal y1 <- u1
+    (|K| 30 = 4.7 degC) keeps 30 counts around -45. Both against eq. 5.14's element."""
+    from fracpp.lab.workflow import DEFAULT_RELAY, platform_element
+
+    with lab.connect("emulator", speed=SPEED, in_process=True, seed=4, lockstep=True) as board:
+        board.arm()
+        ch = board.channel(input=inp, output=0, period=PERIOD)
+        e = platform_element(ch, 0, inp, **DEFAULT_RELAY)
+    assert e.success, e.message
+    if inp == 1:
+        assert 110 <= e.amplitude <= 117.5
+        assert e.operating_point == -5.0 - 10.0 - e.amplitude
+    else:
+        assert e.amplitude == 30.0 and e.operating_point == -45.0
+    relays = e.experiments[:3]
+    assert [x.u0 for x in relays] == [e.operating_point] * 3
+    assert [x.relay.amplitude for x in relays] == [e.amplitude] * 3
+    p = fopdt_parameters(e.model)
+    assert p["K"] == pytest.approx(K, rel=0.03)
+    assert p["T"] == pytest.approx(T, rel=0.10)
+    assert abs(p["alpha"] - 0.8) <= 0.05

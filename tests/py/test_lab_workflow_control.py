@@ -1,7 +1,9 @@
 """Issue 15's workflow steps after the identification: validation on a fresh record, controller
 design from the identified model, closed-loop runs on the lockstep emulator, the report built
 from the results, and the `fracpp lab control` command line."""
+import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -229,3 +231,53 @@ def test_cli_lab_workflow_names_the_controllers_it_accepts(tmp_path, capsys):
                             "--controllers", "fopi,lqr", "--out", str(tmp_path)])
     err = capsys.readouterr().err
     assert code == 1 and "--controllers must be among fopi, pi, mpc, impc" in err
+
+
+def _record(path):
+    """(device time s, tags, object temperatures (N, 4)) of a Historian CSV."""
+    import csv
+
+    with open(path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    t = np.array([int(r["device_time_ms"]) for r in rows]) / 1000.0
+    y = np.array([[float(r[f"object{k}_c"]) for k in range(4)] for r in rows])
+    return t, [r["tag"] for r in rows], y
+
+
+def test_cli_lab_workflow_runs_from_the_experiments_to_the_closed_loop(tmp_path, capsys):
+    """`fracpp lab workflow` end to end on the lockstep emulator: the four elements identified,
+    validated, the controllers designed and run, the report written; checked against the
+    emulator's eq. 5.14 elements and the scenario's references, from the records on disk."""
+    out = tmp_path / "lab"
+    code = fracpp.cli.main(["lab", "workflow", "--port", "emulator", "--lockstep",
+                            "--controllers", "fopi,mpc", "--out", str(out)])
+    printed = capsys.readouterr().out
+    assert code == 0, printed
+    assert "ok: identified 4 elements; pairing y1-u1, y4-u2" in printed
+    # the identified gains against eq. 5.14's heating branch (degC per count)
+    model = json.loads((out / "identified_model.json").read_text())
+    for row, true_row in zip(model["elements"], [[-0.158, -0.035], [-0.037, -0.16]]):
+        for e, k in zip(row, true_row):
+            assert e["K"] == pytest.approx(k, rel=0.03)
+            assert abs(e["alpha"] - 0.8) <= 0.05
+    # each controller's record: the outputs at the references at the end of each phase
+    sc = Scenario()
+    for key in ("fopi", "mpc"):
+        (path,) = sorted((out / "records").glob(f"closed_loop_{key}-*.csv"))
+        t, tags, y = _record(path)
+        ctrl = np.array([tag != "baseline" for tag in tags])
+        tc = t[ctrl] - t[ctrl][0]
+        yc = y[ctrl][:, [0, 3]]
+        for end, ref in ((sc.change_at, sc.reference), (sc.load_at, sc.change_to),
+                         (sc.duration, sc.change_to)):
+            last = (tc >= end - 10.0) & (tc < end)
+            assert np.all(np.abs(yc[last].mean(axis=0) - np.asarray(ref)) < 0.3), (key, end)
+    md = (out / "report.md").read_text()
+    for heading in ("## 2. Relay tests", "## 4. Validation", "## 5. Controller design",
+                    "## 6. Closed-loop runs", "## 7. Verdict"):
+        assert heading in md
+    assert "| FO-PI (decoupled) | y1 |" in md and "| FO MPC | y4 |" in md
+    html = (out / "report.html").read_text()
+    # self-contained: every figure inline
+    assert html.count('src="data:image/png;base64,') >= 10
+    assert re.findall(r'src="(?!data:)', html) == []

@@ -43,8 +43,13 @@ __all__ = ["WorkflowResult", "platform_workflow", "true_elements", "sensed_respo
 #: drifts any mean value. The hysteresis is set per element from the measured static gain, at
 #: least 0.25 degC so that the oscillation clears the limit-cycle analysis's 6-sigma noise floor
 #: (sensor noise 0.03 degC).
+#: ``swing`` (degC): a weak element (a cross coupling, |K| a fifth of the diagonal's) gets the
+#: relay amplitude that makes its output swing |K| amplitude about the diagonal elements' (4.7
+#: degC at 30 counts): at 30 counts its cycles were 0.3 degC, its hysteresis clipped at the
+#: 0.25 degC floor and its two points at low frequency, where |G| is close to K and eqs.
+#: 3.71-3.72 are ill-conditioned (T off by 11-16 % in real-time runs).
 DEFAULT_RELAY = dict(u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2, precondition=300.0,
-                     t_max=800.0, hysteresis_fraction=0.15, refine=False)
+                     t_max=800.0, hysteresis_fraction=0.15, refine=False, swing=4.0)
 
 
 #: Refits of the step with the grid points inside host-late gaps refilled from the fit
@@ -66,6 +71,8 @@ class PlatformElement:
     shen_gain: float = float("nan")
     hysteresis: float = float("nan")
     step_fit: object = None
+    amplitude: float = float("nan")
+    operating_point: float = float("nan")
 
 
 def _fit_step(source, ys, times, t_start, u0, applied=None, expired=None):
@@ -73,15 +80,21 @@ def _fit_step(source, ys, times, t_start, u0, applied=None, expired=None):
     deviations ``ys`` at the source's sample times (device clock, resampled onto the nominal
     grid) or, without them, at ``k dt``. Returns the FitResult, per PWM count.
 
+    ``u0`` may also be the commanded input of each sample (a staircase from rest, e.g. a second
+    step to a new operating point); the fit is then per count of its first level.
+
     ``applied``, ``expired``: the input the device reported at each sample and its
     lease_expired flag (``Sample.applied``, ``Sample.lease_expired``). Where the input was not
-    ``u0`` (a lease that ran out while the host was late, an interlock) the data is not a step,
-    and the fit takes the input the device applied: each sample's value back to the one before,
-    except that after an expired lease ``u0`` held until the lease (``source.lease_ms``, set
+    the commanded one (a lease that ran out while the host was late, an interlock) the fit
+    takes the input the device applied: each sample's value back to the one before, except
+    that after an expired lease the command held until the lease (``source.lease_ms``, set
     with the command just after the sample before) ran out."""
 
     n = len(ys)
     dt = float(source.dt)
+    cmd = np.broadcast_to(np.asarray(u0, dtype=float), (n,))
+    u0 = float(cmd[0])
+    staircase = bool(np.any(cmd != u0))
     if t_start is not None and None not in times:
         t_rel = np.asarray(times, dtype=float) - float(t_start)
     else:
@@ -89,15 +102,18 @@ def _fit_step(source, ys, times, t_start, u0, applied=None, expired=None):
     t_u = dt * np.arange(n + 1)
     y_u = np.interp(t_u, np.r_[0.0, t_rel], np.r_[0.0, np.asarray(ys, dtype=float)])
     u = None
-    if applied is not None and np.any(np.asarray(applied) != round(u0)):
-        # u[i] holds over [t_u[i], t_u[i + 1]): the value of the first sample after its middle
-        mid = t_u[:-1] + 0.5 * dt
-        k = np.minimum(np.searchsorted(t_rel, mid), n - 1)
+    # u[i] holds over [t_u[i], t_u[i + 1]): the value of the first sample after its middle
+    mid = t_u[:-1] + 0.5 * dt
+    k = np.minimum(np.searchsorted(t_rel, mid), n - 1)
+    if applied is not None and np.any(np.asarray(applied) != np.round(cmd)):
         u = np.asarray(applied, dtype=float)[k]
         lease = getattr(source, "lease_ms", None)
         if expired is not None and lease is not None:
             held = np.asarray(expired, dtype=bool)[k] & (mid < np.r_[0.0, t_rel][k] + lease / 1e3)
-            u[held] = u0
+            u[held] = cmd[k][held]
+        u = np.r_[u, u[-1]] / u0
+    elif staircase:
+        u = cmd[k]
         u = np.r_[u, u[-1]] / u0
     fit = fit_fopdt(t_u, y_u / u0, u)
     # grid points inside a gap of more than two periods (a late host) carry no measurement,
@@ -123,7 +139,7 @@ def _fit_step(source, ys, times, t_start, u0, applied=None, expired=None):
 
 def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0, alpha=1.2,
                      precondition=300.0, t_max=800.0, hysteresis_fraction=0.15, baseline=2.0,
-                     refine=False):
+                     refine=False, swing=None, u_min=-250.0):
     """One element on the board: K from the step to the operating point, then a biased relay,
     a relay with hysteresis and the FO-integrator relay around it, and the FOPDT of eqs.
     3.71-3.72 / 3.68 (section 3.3.3).
@@ -140,6 +156,12 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     by default: with the two relay frequencies close together it is poorly conditioned on this
     plant. The FO-integrator relay's alpha = 1.2 puts its point at about a third of the first
     relay's frequency.
+
+    ``swing`` (degC, None: off): when the step shows ``|K| amplitude`` below it (a weak cross
+    coupling), the relays run with the amplitude ``swing / |K|`` instead, at most what fits
+    above ``u_min`` with the relays' top level ``u0 + bias + amplitude`` kept (the heating
+    branch's edge). They then run around the operating point ``top - bias - amplitude``, after
+    another ``precondition`` s step to it; K comes from the fit of both steps together.
     """
 
     n0 = max(int(round(baseline / source.dt)), 2)
@@ -153,19 +175,40 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
         times.append(getattr(source, "time", None))
     applied, expired = _applied(source, before, n1)
     K_tail = (float(np.mean(ys[-max(n1 // 10, 1):])) - y0) / u0
+    cmd = np.full(n1, float(u0))
+    u_op, amp = float(u0), float(amplitude)
+    if swing is not None and abs(K_tail) * amplitude < swing:
+        top = u0 + bias + amplitude
+        # whole counts: the device applies integers
+        amp = float(max(amplitude, np.floor(min(swing / max(abs(K_tail), 1e-12),
+                                                (top - bias - u_min) / 2))))
+        u_op = top - bias - amp
+    if u_op != u0:
+        n2 = max(int(round(precondition / source.dt)), 10)
+        ys2 = np.empty(n2)
+        for k in range(n2):
+            ys2[k] = source.step(u_op)
+            times.append(getattr(source, "time", None))
+        ys = np.r_[ys, ys2]
+        cmd = np.r_[cmd, np.full(n2, u_op)]
+        applied, expired = _applied(source, before, n1 + n2)
     # the relays follow at once (in real time a pause would let the lease lapse and the plate
     # drift); the hysteresis needs only a rough K, the step is fitted afterwards
-    eps = float(np.clip(hysteresis_fraction * abs(K_tail) * amplitude, 0.25, 1.0))
-    experiments, failure = relay_runs(source, amplitude, bias, eps, alpha, u0, sign="auto",
+    eps = float(np.clip(hysteresis_fraction * abs(K_tail) * amp, 0.25, 1.0))
+    experiments, failure = relay_runs(source, amp, bias, eps, alpha, u_op, sign="auto",
                                       t_max=t_max)
     if failure:
         return PlatformElement(output, input, False, failure, None, experiments, K_tail,
-                               float("nan"), eps)
-    step = _fit_step(source, ys - y0, times, t_start, u0, applied, expired)
-    off = 0 if applied is None else int(np.count_nonzero(applied != round(u0)))
-    off_note = (f"; the device applied another input than u0 at {off} of the step's {n1} "
-                "samples (a lease that ran out or an interlock): fitted with the applied input"
-                if off else "")
+                               float("nan"), eps, amplitude=amp, operating_point=u_op)
+    step = _fit_step(source, ys - y0, times, t_start, cmd, applied, expired)
+    off = 0 if applied is None else int(np.count_nonzero(applied != np.round(cmd)))
+    off_note = (f"; the device applied another input than commanded at {off} of the step's "
+                f"{cmd.size} samples (a lease that ran out or an interlock): fitted with the "
+                "applied input" if off else "")
+    if u_op != u0:
+        off_note += (f"; relay amplitude {amp:.4g} around {u_op:.4g} (|K| {amplitude:g} was "
+                     f"{abs(K_tail) * amplitude:.2g} degC, below the swing {swing:g}), K fitted "
+                     f"to both steps")
     if t_start is not None and None not in times:
         gap = float(np.max(np.diff(np.r_[float(t_start), np.asarray(times, dtype=float)])))
         if gap > 2.0 * source.dt:
@@ -192,7 +235,7 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
     shen = float(experiments[0].dc_gain)
     msg = f"{fit.message}{note}; {k_note}; Shen's ratio {shen:.3g}; hysteresis {eps:.3g} degC"
     return PlatformElement(output, input, bool(fit.success), msg, fit.model,
-                           experiments + [fit, step], K, shen, eps, step)
+                           experiments + [fit, step], K, shen, eps, step, amp, u_op)
 
 
 def _applied(source, first, n):
@@ -586,12 +629,15 @@ class _Progress:
                  f"{self.remaining():.0f} s left; wall {time.monotonic() - self.w0:.0f} s)")
 
 
-def _plan(n_elements, opts, settle, ambient, validate, scenario, n_controllers):
+def _plan(n_elements, opts, settle, ambient, validate, scenario, n_controllers, n_weak=0):
     """Planned device seconds per phase: every element's step, three relays at their typical
-    length on the emulated plate (half of t_max each) and the settles; the validation; the
-    runs with their rests."""
+    length on the emulated plate (half of t_max each) and the settles, and the second step of
+    the ``n_weak`` elements expected to need a larger relay amplitude (``swing``); the
+    validation; the runs with their rests."""
+    weak = n_weak * opts["precondition"] if opts.get("swing") else 0.0
     return {"ambient": float(ambient),
-            "identification": n_elements * (opts["precondition"] + 1.5 * opts["t_max"] + settle),
+            "identification": n_elements * (opts["precondition"] + 1.5 * opts["t_max"] + settle)
+            + weak,
             "validation": (settle + 320.0) if validate else 0.0, "design": 0.0,
             "control": n_controllers * (scenario.rest + scenario.duration + scenario.baseline),
             "report": 0.0}
@@ -656,7 +702,9 @@ def platform_workflow(board, out, inputs=(0, 1), outputs=(0, 3), period=0.5,
     opts = dict(DEFAULT_RELAY if relay is None else relay)
     square = len(inputs) == len(outputs) == 2
     plan = _plan(len(inputs) * len(outputs), opts, settle, ambient_duration, validate and square,
-                 scenario, len(controllers) if control and square else 0)
+                 scenario, len(controllers) if control and square else 0,
+                 # the couplings off the pairing's diagonal are the weak ones on this plate
+                 n_weak=len(inputs) * len(outputs) - min(len(inputs), len(outputs)))
     say = _Progress(board, plan, progress)
     steps = {}
 

@@ -108,7 +108,10 @@ def _relay_text(opts):
     return (f"operating point u0 {opts['u0']:g} counts, step to it {opts['precondition']:g} s; "
             f"relay amplitude {opts['amplitude']:g} counts, bias {opts['bias']:g} counts, "
             f"FO-integrator order {opts['alpha']:g}, hysteresis {opts['hysteresis_fraction']:g} "
-            f"|K| amplitude (at least 0.25 degC), at most {opts['t_max']:g} s per relay")
+            f"|K| amplitude (at least 0.25 degC), at most {opts['t_max']:g} s per relay"
+            + (f"; an element whose |K| amplitude is below {opts['swing']:g} degC (a weak "
+               f"coupling) gets the amplitude that reaches it, around a lower operating point "
+               f"(the table's amplitude and operating point)" if opts.get("swing") else ""))
 
 
 def _relay_segments(e, n):
@@ -119,7 +122,7 @@ def _relay_segments(e, n):
     relays = [x for x in e.experiments if isinstance(x, RelayResult)]
     lens = [len(x.t) for x in relays]
     start = max(n - sum(lens), 0)
-    segs = [("step to u0", 0, start)]
+    segs = [("step(s) to the operating point", 0, start)]
     names = {"biased": "biased", "hysteresis": "hysteresis", "fo_integrator": "FO integrator",
              "ideal": "ideal relay", "integrator": "integrator"}
     for x, m in zip(relays, lens):
@@ -217,6 +220,7 @@ def _nyquist_figure(step, path):
 def _params_rows(ident, truth):
     from ..identify.fit import FitResult
     from ..identify.mimo import fopdt_parameters
+    from ..identify.relay import RelayResult
 
     rows = []
     for a, r in enumerate(ident.elements):
@@ -225,10 +229,13 @@ def _params_rows(ident, truth):
             tp = (fopdt_parameters(truth[a, b]) if truth is not None else None) or {}
             x = e.experiments[-1] if e.experiments else None
             sp = x.params if isinstance(x, FitResult) and x.success else {}
+            relay = next((r for r in e.experiments if isinstance(r, RelayResult)), None)
+            setting = (f"{relay.relay.amplitude:g} around {relay.u0:g}" if relay is not None
+                       else "-")
             rows.append([_element_label(e), _g(p.get("K")), _g(tp.get("K")), _g(p.get("T"), 3),
                          _g(sp.get("T"), 3), _g(tp.get("T"), 3), _g(p.get("alpha"), 3),
                          _g(sp.get("alpha"), 3), _g(tp.get("alpha"), 3), _g(p.get("L"), 3),
-                         _g(tp.get("L"), 3), "ok" if e.success else e.message])
+                         _g(tp.get("L"), 3), setting, "ok" if e.success else e.message])
     return rows
 
 
@@ -249,7 +256,7 @@ def report_identification(rep, step, out):
           + prose(ident.message, zero_based_outputs=True).rstrip(".") + ".")
     rep.table(["element", "K (degC/count)", "K true", "T (s^alpha)", "T step fit (s^alpha)",
                "T true (s^alpha)", "alpha", "alpha step fit", "alpha true", "L (s)",
-               "L true (s)", "status"], _params_rows(ident, truth))
+               "L true (s)", "relay amplitude (counts)", "status"], _params_rows(ident, truth))
     rep.p("T and alpha of the model come from the relay points (eqs. 3.71-3.72, the "
           "dissertation's route); the step fit that gave K has its own, shown beside them as a "
           "cross-check. On a weak element whose two relay frequencies are close, they can differ.")
@@ -270,7 +277,8 @@ def report_identification(rep, step, out):
             if e.source is not None and hasattr(e.source, "data"):
                 figures.append(_element_figure(e, out / f"relay_{_y(e.output)}_{_u(e.input)}.png"))
                 rep.image(figures[-1], f"The experiments on {_element_label(e)}: the step to "
-                          "u0, then the biased, hysteresis and FO-integrator relays (shaded)")
+                          "u0 (and to the relays' lower operating point for a weak element), "
+                          "then the biased, hysteresis and FO-integrator relays (shaded)")
     if ident.model is not None:
         horizon = _step_horizon(ident)
         figures.append(_step_figure(ident, truth, out / "elements_step.png", horizon))

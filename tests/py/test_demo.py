@@ -2,6 +2,7 @@
 import cmath
 import math
 import re
+import time
 
 import numpy as np
 import pytest
@@ -68,6 +69,32 @@ def test_lab_demo_quick_identifies_through_the_emulator(tmp_path, capsys):
     for f in res.figures:
         assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert len(list((tmp_path / "records").glob("relay_y0_u1-*.csv"))) == 1
+
+
+def test_lab_workflow_in_lockstep_is_the_same_on_every_run(tmp_path):
+    """`--lockstep` promises the same report on every machine: the device clock advances only
+    while the host waits, so two runs of one seed see the same readings, whatever the host's
+    timing in between (here one of them with a host that dawdles at every wait)."""
+    import fracpp.lab as lab
+    from fracpp.lab.workflow import DEFAULT_RELAY, platform_workflow
+
+    def once(out, dawdle):
+        with lab.connect("emulator", speed=60, in_process=True, seed=5, lockstep=True) as board:
+            if dawdle:
+                sleep = board.sleep
+                board.sleep = lambda s: (time.sleep(0.002), sleep(s))
+            res = platform_workflow(board, out, inputs=(0,), outputs=(0,), ambient_duration=10.0,
+                                    settle=0.0, relay=dict(DEFAULT_RELAY, precondition=100.0,
+                                                           t_max=300.0))
+        assert res.success, res.message
+        e = res.identification.elements[0][0]
+        points = [(x.omega, x.G) for x in e.experiments[:3]]
+        return e.parameters, points, e.source.data()
+
+    a, b = once(tmp_path / "a", False), once(tmp_path / "b", True)
+    assert a[0] == b[0] and a[1] == b[1]
+    for x, y in zip(a[2], b[2]):
+        assert np.array_equal(x, y)
 
 
 def _oustaloup_phase_deg(omega, alpha, wb, wh, order):

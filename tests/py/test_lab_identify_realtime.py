@@ -17,6 +17,7 @@ import fracpp.lab as lab
 from fracpp.identify.mimo import fopdt_parameters
 from fracpp.lab.board import HOST_MARGIN_S
 from fracpp.lab.workflow import _fit_step, true_elements
+from mlref import mittag_leffler_series
 
 SPEED, PERIOD, U0 = 100.0, 0.5, -45.0
 STALL, EVERY = 3.0, 50          # device s, and every how many waits
@@ -117,26 +118,10 @@ def test_a_stall_beyond_the_lease_is_fitted_with_the_applied_input_and_without_t
 
 
 def _ml_step(t, K, T, alpha):
-    """Unit-step response K (1 - E_alpha(-t^alpha / T)) of K / (T s^alpha + 1), by the
-    Mittag-Leffler series in mpmath at 40 digits (independent of fracpp)."""
-    import mpmath
-
-    mpmath.mp.dps = 40
-    # |z| <= 11 here: the terms peak near e^(|z|^(1/alpha)) ~ 1e9 and fall below 1e-25 within
-    # 200 terms
-    inv_gamma = [1 / mpmath.gamma(alpha * k + 1) for k in range(200)]
-    out = []
-    for x in t:
-        z = -mpmath.mpf(x) ** alpha / T if x > 0 else mpmath.mpf(0)
-        e, zk = mpmath.mpf(0), mpmath.mpf(1)
-        for k, g in enumerate(inv_gamma):
-            term = zk * g
-            e += term
-            if k > 20 and abs(term) < 1e-25:
-                break
-            zk *= z
-        out.append(float(K * (1 - e)))
-    return np.array(out)
+    """Unit-step response K (1 - E_alpha(-t^alpha / T)) of K / (T s^alpha + 1), the
+    Mittag-Leffler function by its series in mpmath (|z| <= 11 here: the terms peak near 1e9)."""
+    return np.array([float(K * (1 - mittag_leffler_series(-(x ** alpha) / T, alpha)))
+                     if x > 0 else 0.0 for x in t])
 
 
 def test_a_staircase_is_fitted_with_the_input_it_commanded():

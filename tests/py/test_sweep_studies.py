@@ -19,6 +19,7 @@ import fracpp.sweep.studies as studies
 from fracpp.control import fopi, tune_fopi
 from fracpp.identify import Relay
 from fracpp.lab import SimulatedPlatform
+from mlref import mittag_leffler_series
 
 
 @pytest.fixture(scope="module")
@@ -33,26 +34,15 @@ def commensurate_step(num, den, q, t):
     deg N < deg D): sum_k r_k t^q E_{q,q+1}(p_k t^q) over the roots p_k of D with residues
     r_k = N(p_k) / D'(p_k); the Mittag-Leffler function summed as its power series in mpmath
     (40 digits: the terms reach 1e13 for |z| = 5.5 at q = 0.5)."""
-    mpmath.mp.dps = 40
     roots = np.roots(den)
     dden = np.polyder(den)
-    inv_gamma = [1 / mpmath.gamma(q * k + q + 1) for k in range(600)]
     y = np.zeros(t.size)
     for p in roots:
         r = np.polyval(num, p) / np.polyval(dden, p)
         rp, pp = mpmath.mpc(r.real, r.imag), mpmath.mpc(p.real, p.imag)
         for i, ti in enumerate(t[1:], start=1):
-            z = pp * mpmath.mpf(ti) ** q
-            acc, zk = mpmath.mpc(0), mpmath.mpc(1)
-            for k, c in enumerate(inv_gamma):
-                term = zk * c
-                acc += term
-                if k > 10 and abs(term) < 1e-25:
-                    break
-                zk *= z
-            else:
-                raise AssertionError("Mittag-Leffler series did not converge")
-            y[i] += float(mpmath.re(rp * mpmath.mpf(ti) ** q * acc))
+            e = mittag_leffler_series(pp * mpmath.mpf(ti) ** q, q, q + 1)
+            y[i] += float(mpmath.re(rp * mpmath.mpf(ti) ** q * e))
     return y
 
 

@@ -74,8 +74,15 @@ def main():
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
         base = pathlib.Path(args.out or tmp)
+        failures = []
         for seed in args.seeds:
-            r = run(seed, args.lockstep, base / f"seed{seed}")
+            try:
+                r = run(seed, args.lockstep, base / f"seed{seed}")
+            except Exception as err:  # a run that broke (the link, say): counted, not fatal
+                print(f"seed {seed}: run ended by {type(err).__name__}: {err} (load average "
+                      f"{os.getloadavg()[0]:.1f})", flush=True)
+                failures.append(seed)
+                continue
             results[seed] = r
             elems = "  ".join(f"{e['name']} {e['K']:+.2f}% {e['T']:+.1f}% {e['alpha']:+.3f}"
                               + ("*" if outside(e) else "") for e in r["elements"])
@@ -119,7 +126,8 @@ def main():
     print("winners: " + ", ".join(f"{w} {wins.count(w)}" for w in sorted(set(map(str, wins)))))
     walls = [r["lab_wall"] for r in results.values()]
     print(f"{n_out} element runs outside the target; {sum(not r['success'] for r in results.values())}"
-          f" incomplete runs; lab wall time {min(walls):.0f}-{max(walls):.0f} s")
+          f" incomplete runs; {len(failures)} runs ended by an exception {failures or ''}; lab "
+          f"wall time {min(walls, default=0):.0f}-{max(walls, default=0):.0f} s")
 
 
 if __name__ == "__main__":

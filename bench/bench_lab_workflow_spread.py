@@ -57,6 +57,7 @@ def run(seed, lockstep, out):
     key, text = winner(runs) if runs else (None, "no closed-loop runs")
     fit = res.validation.fit if res.validation is not None else np.full(2, np.nan)
     return dict(success=res.success, message=res.message, elements=element_rows(res),
+                outputs=[f"y{k + 1}" for k in res.identification.outputs],
                 fit=np.asarray(fit, dtype=float),
                 iae={r.key: float(np.sum(r.iae)) for r in runs},
                 missed={r.key: int(r.missed) for r in runs}, winner=key, verdict=text,
@@ -113,8 +114,9 @@ def main():
               f"{rng('alpha', '{:+.3f}'):>16}  {', '.join(bad) if bad else 'none'}")
     fits = np.array([r["fit"] for r in results.values()])
     if fits.size:
+        labels = next(iter(results.values()))["outputs"]
         print("validation fit min/max: " + ", ".join(
-            f"y{k + 1} {np.nanmin(fits[:, k]):.1f}/{np.nanmax(fits[:, k]):.1f} %"
+            f"{labels[k]} {np.nanmin(fits[:, k]):.1f}/{np.nanmax(fits[:, k]):.1f} %"
             for k in range(fits.shape[1])))
     keys = sorted({k for r in results.values() for k in r["iae"]})
     for k in keys:

@@ -206,9 +206,9 @@ def platform_element(source, output, input, u0=-45.0, amplitude=30.0, bias=10.0,
                 f"{cmd.size} samples (a lease that ran out or an interlock): fitted with the "
                 "applied input" if off else "")
     if u_op != u0:
-        off_note += (f"; relay amplitude {amp:.4g} around {u_op:.4g} (|K| {amplitude:g} was "
-                     f"{abs(K_tail) * amplitude:.2g} degC, below the swing {swing:g}), K fitted "
-                     f"to both steps")
+        off_note += (f"; relay amplitude {amp:.4g} around {u_op:.4g} (|K| times {amplitude:g} "
+                     f"counts was {abs(K_tail) * amplitude:.2g} degC, below the swing "
+                     f"{swing:g}), K fitted to both steps")
     if t_start is not None and None not in times:
         gap = float(np.max(np.diff(np.r_[float(t_start), np.asarray(times, dtype=float)])))
         if gap > 2.0 * source.dt:

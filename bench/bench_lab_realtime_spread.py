@@ -96,7 +96,7 @@ def run(seed, speed, lockstep, period=0.5, settle=1200.0):
             sf = next((x for x in reversed(e.experiments) if hasattr(x, "params")), None)
             sT = float(sf.params["T"]) if sf is not None and sf.success else np.nan
             rows.append(dict(
-                name=f"y{e.output}<-u{e.input + 1}", ok=e.success,
+                name=f"y{e.output + 1}<-u{e.input + 1}", ok=e.success,
                 K=100 * (p.get("K", np.nan) / tK - 1), T=100 * (p.get("T", np.nan) / tT - 1),
                 alpha=p.get("alpha", np.nan) - ta, L=p.get("L", np.nan),
                 sT=100 * (sT / tT - 1), timing=timing(e.source, step)))

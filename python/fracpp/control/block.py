@@ -6,7 +6,7 @@ import numpy as np
 
 from .. import _core
 from .._validate import choice, integer, real, vector
-from ..lti import Fotf, tf
+from ..lti import _as_fotf
 from .pid import FoPid
 
 __all__ = ["FoPidBlock", "LoopResponse", "simulate_loop"]
@@ -180,14 +180,10 @@ class LoopResponse:
         return axes
 
 
-def _plant(G):
-    if isinstance(G, str):
-        G = tf(G)
-    if isinstance(G, Fotf):
-        return G._c
-    if isinstance(G, _core.Fotf):
-        return G
-    raise ValueError(f"G must be an Fotf (fracpp.tf) with a delay, got {type(G).__name__}")
+def _plant(G, name="G"):
+    """The core Fotf of a plant given as anything :func:`fracpp.lti._as_fotf` takes (or a core
+    Fotf already)."""
+    return G if isinstance(G, _core.Fotf) else _as_fotf(G, name)._c
 
 
 def _signal(value, n, name):

@@ -38,21 +38,12 @@ import numpy as np
 
 from .. import _core
 from .._validate import integer, real, vector
-from ..lti import Fotf, tf
+from .block import _plant
+from ..lti import Fotf
 
 __all__ = ["Ilc", "IlcResult", "batch_markov_parameters", "ilc_convergence", "ilc_iteration_matrix",
            "run_ilc", "PELTIER_HEATING", "ilc_study_plant", "ilc_study_reference", "IlcStudy",
            "run_ilc_study"]
-
-
-def _core_plant(plant, name="plant"):
-    if isinstance(plant, str):
-        plant = tf(plant)
-    if isinstance(plant, Fotf):
-        return plant._c
-    if isinstance(plant, _core.Fotf):
-        return plant
-    raise ValueError(f"{name} must be a Fotf (fracpp.tf), got {type(plant).__name__}")
 
 
 class Ilc:
@@ -147,7 +138,7 @@ def batch_markov_parameters(plant, dt, n_samples):
 
     Raises ValueError for an unstable plant, a delay that is not whole samples, or an improper or
     incommensurate plant."""
-    return _core.batch_markov_parameters(_core_plant(plant), real(dt, "dt"), integer(n_samples, "n_samples"))
+    return _core.batch_markov_parameters(_plant(plant, "plant"), real(dt, "dt"), integer(n_samples, "n_samples"))
 
 
 def _markov(plant, ilc):
@@ -185,7 +176,7 @@ def ilc_convergence(plant, ilc):
     if isinstance(plant, (str, Fotf, _core.Fotf)):
         if not isinstance(ilc, Ilc):
             raise ValueError(f"ilc must be a fracpp.control.Ilc, got {type(ilc).__name__}")
-        return _core.ilc_convergence(_core_plant(plant), ilc.n_samples, ilc.dt, ilc.options)
+        return _core.ilc_convergence(_plant(plant, "plant"), ilc.n_samples, ilc.dt, ilc.options)
     return _core.ilc_convergence(_markov(plant, ilc), ilc.dt, ilc.options)
 
 
@@ -277,7 +268,7 @@ def run_ilc(plant, reference, trials, ilc, noise_std=0.0, seed=0, u0=None):
     seed = integer(seed, "seed", minimum=0)
     conv = None
     if isinstance(plant, (str, Fotf, _core.Fotf)):
-        plant = _core_plant(plant)
+        plant = _plant(plant, "plant")
         conv = ilc_convergence(plant, ilc)
     elif not callable(plant):
         raise ValueError(f"plant must be a Fotf or a callable u -> y, got {type(plant).__name__}")

@@ -14,6 +14,7 @@
 #include "fracpp/approx/filter.hpp"
 
 #include "allocation_counter.hpp"
+#include "error_message.hpp"
 
 namespace {
 using fracpp::CfeRule;
@@ -25,17 +26,7 @@ Eigen::VectorXd logspace(double lo, double hi, int n) {
   return w;
 }
 
-template <class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  } catch (const std::domain_error& e) {
-    return e.what();
-  }
-  return "<no exception>";
-}
+using fracpp_test::message_of;
 }  // namespace
 
 TEST(Oustaloup, MatchesPublishedFomconCheckValues) {

@@ -10,23 +10,14 @@
 #include "fracpp/control/plasma.hpp"
 
 #include "allocation_counter.hpp"
+#include "error_message.hpp"
 
 namespace {
 using namespace fracpp::control;
 using cd = std::complex<double>;
 const double kPi = std::acos(-1.0);
 
-template <class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  } catch (const std::domain_error& e) {
-    return e.what();
-  }
-  return "";
-}
+using fracpp_test::message_of;
 
 // A sign pattern held on (t_{j-1}, t_j]: -1 up to t = 2, +1 up to t = 5, -1 after. By eq. 4.44
 // each constant piece of sgn contributes +-t^(1-q) / Gamma(2-q) from its start, so

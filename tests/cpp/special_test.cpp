@@ -12,6 +12,8 @@
 #include "fracpp/special/gamma.hpp"
 #include "fracpp/special/mittag_leffler.hpp"
 
+#include "error_message.hpp"
+
 using cplx = std::complex<double>;
 using fracpp::mittag_leffler;
 using fracpp::mittag_leffler_derivative;
@@ -32,15 +34,7 @@ double erfcx_cf(double x) {
   return 1.0 / (kSqrtPi * t);
 }
 
-template <class F>
-std::string message_of(F f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "no exception";
-}
+using fracpp_test::message_of;
 
 }  // namespace
 
